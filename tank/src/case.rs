@@ -1,0 +1,817 @@
+//! The case file: one TOML file per scene, SI units. A case declares only what
+//! its scene has; the runner builds only that (DESIGN section 1).
+//!
+//! Enums are externally tagged (serde's default), so that a TOML error points at
+//! the bad value: `[wavemaker.flap]`, `[initial.standing_wave]`.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::math::{Real, PI};
+use crate::theory;
+
+/// A whole case: the tank, what moves in it, how to solve it and what to write.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Short name of the case (used in reports); defaults to the file stem.
+    #[serde(default)]
+    pub name: String,
+    /// One line saying what the case is.
+    #[serde(default)]
+    pub description: String,
+    /// The tank.
+    pub tank: TankSpec,
+    /// The wave maker at x = 0, if the scene has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wavemaker: Option<WavemakerSpec>,
+    /// The initial state of the water, if not still.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial: Option<InitialCondition>,
+    /// Parameters of the delta-SPH solver, if the case can be run with it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sph: Option<SphParams>,
+    /// Parameters of the BEM-MEL solver, if the case can be run with it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bem: Option<BemParams>,
+    /// What to write, and until when.
+    pub output: OutputSpec,
+}
+
+/// The tank: a rectangular channel from the wave maker's rest position (x = 0)
+/// to the end wall (x = length), bottom at y = -depth.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TankSpec {
+    /// Still water depth H (m).
+    pub depth: Real,
+    /// Length of the tank L (m), from the paddle's rest position to the end wall.
+    pub length: Real,
+    /// Gravity g (m/s^2).
+    #[serde(default = "default_gravity")]
+    pub gravity: Real,
+    /// Density of the water rho0 (kg/m^3).
+    #[serde(default = "default_density")]
+    pub density: Real,
+    /// Height of the side walls above the still water level (m); by default the depth.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub freeboard: Option<Real>,
+}
+
+fn default_gravity() -> Real {
+    9.81
+}
+fn default_density() -> Real {
+    1000.0
+}
+
+impl TankSpec {
+    /// Height of the walls above the still water level (m).
+    pub fn freeboard(&self) -> Real {
+        self.freeboard.unwrap_or(self.depth)
+    }
+}
+
+/// The kind of paddle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PaddleKind {
+    /// A vertical plate translating along x.
+    Piston,
+    /// A plate hinged at `hinge_height` above the bottom (m), a fixed wall below.
+    Flap {
+        /// Height of the hinge above the bottom (m).
+        hinge_height: Real,
+    },
+}
+
+/// A regular wave maker at x = 0 (Appendix A): `[wavemaker.piston]` or `[wavemaker.flap]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WavemakerSpec {
+    /// x_w(t) = R(t) (S/2) sin(omega t).
+    Piston(PistonSpec),
+    /// A rigid rotation about the hinge whose displacement at the still water
+    /// level is R(t) (S/2) sin(omega t).
+    Flap(FlapSpec),
+}
+
+/// A piston's law.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PistonSpec {
+    /// Full stroke S, peak to peak (m) (Table 4's Delta x).
+    pub stroke: Real,
+    /// Wave length of linear theory (m); give this or `period`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wavelength: Option<Real>,
+    /// Period (s); give this or `wavelength`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period: Option<Real>,
+    /// Ramp duration tau (s), eq. (A.3); 0 for none.
+    #[serde(default)]
+    pub ramp: Real,
+}
+
+/// A flap's law.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlapSpec {
+    /// Full stroke S at the still water level, peak to peak (m).
+    pub stroke: Real,
+    /// Height of the hinge above the bottom h_f (m).
+    #[serde(default)]
+    pub hinge_height: Real,
+    /// Wave length of linear theory (m); give this or `period`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wavelength: Option<Real>,
+    /// Period (s); give this or `wavelength`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period: Option<Real>,
+    /// Ramp duration tau (s), eq. (A.3); 0 for none.
+    #[serde(default)]
+    pub ramp: Real,
+}
+
+impl WavemakerSpec {
+    /// Piston or flap.
+    pub fn kind(&self) -> PaddleKind {
+        match self {
+            Self::Piston(_) => PaddleKind::Piston,
+            Self::Flap(f) => PaddleKind::Flap {
+                hinge_height: f.hinge_height,
+            },
+        }
+    }
+    /// Full stroke (m).
+    pub fn stroke(&self) -> Real {
+        match self {
+            Self::Piston(p) => p.stroke,
+            Self::Flap(f) => f.stroke,
+        }
+    }
+    /// Ramp duration (s).
+    pub fn ramp(&self) -> Real {
+        match self {
+            Self::Piston(p) => p.ramp,
+            Self::Flap(f) => f.ramp,
+        }
+    }
+    fn wavelength_period(&self) -> (Option<Real>, Option<Real>) {
+        match self {
+            Self::Piston(p) => (p.wavelength, p.period),
+            Self::Flap(f) => (f.wavelength, f.period),
+        }
+    }
+    /// Angular frequency (rad/s), from the period or from the wavelength by linear dispersion.
+    pub fn omega(&self, depth: Real, g: Real) -> Real {
+        match self.wavelength_period() {
+            (_, Some(t)) => 2.0 * PI / t,
+            (Some(l), None) => theory::omega_from_wavelength(l, depth, g),
+            (None, None) => Real::NAN,
+        }
+    }
+    /// Linear wavelength (m).
+    pub fn wavelength(&self, depth: Real, g: Real) -> Real {
+        match self.wavelength_period() {
+            (Some(l), _) => l,
+            _ => 2.0 * PI / theory::wavenumber(self.omega(depth, g), depth, g),
+        }
+    }
+}
+
+/// The initial state of the water.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InitialCondition {
+    /// The linear standing wave of eq. (8): flat surface, velocity from
+    /// phi_0 = -eps H g/(2 omega) cosh k(y+H)/cosh kH cos kx, hydrostatic pressure.
+    StandingWave(StandingWaveSpec),
+}
+
+/// A standing wave `[initial.standing_wave]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StandingWaveSpec {
+    /// Amplitude A (m) of the surface oscillation; eps = 2A/H.
+    pub amplitude: Real,
+    /// Wave length lambda (m); by default the tank length.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wavelength: Option<Real>,
+}
+
+/// The smoothing kernel of the SPH.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum KernelKind {
+    /// The compact Gaussian of the paper, support 3h.
+    #[default]
+    Gaussian,
+    /// Wendland C2, support 2h.
+    WendlandC2,
+}
+
+/// Parameters of the delta-SPH solver (eq. 5), `[sph]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SphParams {
+    /// Particles along the depth, H/dx.
+    pub resolution: Real,
+    /// Smoothing length over particle spacing, h/dx.
+    #[serde(default = "default_h_over_dx")]
+    pub h_over_dx: Real,
+    /// Artificial viscosity coefficient alpha (the paper: 0.01 to 0.05).
+    #[serde(default = "default_alpha")]
+    pub alpha: Real,
+    /// Coefficient of the diffusive term in the continuity equation, delta.
+    #[serde(default = "default_delta")]
+    pub delta: Real,
+    /// XSPH coefficient eps_X.
+    #[serde(default = "default_xsph")]
+    pub xsph: Real,
+    /// Sound speed as a multiple of sqrt(g H).
+    #[serde(default = "default_c0_factor")]
+    pub c0_factor: Real,
+    /// Time step dt = cfl dx / c0.
+    #[serde(default = "default_cfl")]
+    pub cfl: Real,
+    /// An explicit time step (s) instead of cfl dx / c0; checked against the stability limits.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt: Option<Real>,
+    /// The kernel.
+    #[serde(default)]
+    pub kernel: KernelKind,
+}
+
+fn default_h_over_dx() -> Real {
+    4.0 / 3.0
+}
+fn default_alpha() -> Real {
+    0.01
+}
+fn default_delta() -> Real {
+    0.1
+}
+fn default_xsph() -> Real {
+    0.25
+}
+fn default_c0_factor() -> Real {
+    10.0
+}
+fn default_cfl() -> Real {
+    3.5
+}
+
+impl SphParams {
+    /// Particle spacing dx (m) in water of `depth`.
+    pub fn dx(&self, depth: Real) -> Real {
+        depth / self.resolution
+    }
+}
+
+/// Parameters of the BEM-MEL solver, `[bem]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BemParams {
+    /// Free-surface nodes per (linear) wavelength.
+    #[serde(default = "default_nodes_per_wavelength")]
+    pub nodes_per_wavelength: Real,
+    /// Time steps per wave period.
+    #[serde(default = "default_steps_per_period")]
+    pub steps_per_period: Real,
+    /// Redistribute the free-surface nodes along a cubic spline every this many steps (0: never).
+    #[serde(default = "default_regrid_every")]
+    pub regrid_every: u32,
+    /// Apply the five-point smoothing every this many steps (0: never).
+    #[serde(default = "default_smooth_every")]
+    pub smooth_every: u32,
+}
+
+fn default_nodes_per_wavelength() -> Real {
+    30.0
+}
+fn default_steps_per_period() -> Real {
+    60.0
+}
+fn default_regrid_every() -> u32 {
+    5
+}
+fn default_smooth_every() -> u32 {
+    10
+}
+
+/// What a run writes, `[output]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// End time of the run (s).
+    pub t_end: Real,
+    /// Interval between rows of probes.csv and energy.csv (s).
+    pub interval: Real,
+    /// Times (s) of the free-surface snapshots surface/<time>.csv.
+    #[serde(default)]
+    pub snapshots: Vec<Real>,
+    /// Wave probes.
+    #[serde(default)]
+    pub probes: Vec<ProbeSpec>,
+}
+
+/// A wave probe: a vertical line at x where eta(t) is measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeSpec {
+    /// Column name in probes.csv.
+    pub name: String,
+    /// Position along the tank (m).
+    pub x: Real,
+}
+
+/// A case file that cannot be run, and why.
+#[derive(Debug, thiserror::Error)]
+pub enum CaseError {
+    /// The file could not be read.
+    #[error("{file}: cannot read: {source}")]
+    Io {
+        /// The file.
+        file: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The TOML is malformed or does not match the schema.
+    #[error("{file}:{line}:{column}: {message}")]
+    Parse {
+        /// The file.
+        file: String,
+        /// 1-based line, 0 if unknown.
+        line: usize,
+        /// 1-based column, 0 if unknown.
+        column: usize,
+        /// What toml or serde said, on one line.
+        message: String,
+    },
+    /// A `--set key=value` override that cannot be applied.
+    #[error("--set {assignment}: {reason}")]
+    Override {
+        /// The assignment as given.
+        assignment: String,
+        /// Why.
+        reason: String,
+    },
+    /// A value that parses but is physically impossible or unsupported.
+    #[error("{file}: {field} = {value}: {reason}")]
+    Invalid {
+        /// The file.
+        file: String,
+        /// Dotted path of the field.
+        field: String,
+        /// The value as written.
+        value: String,
+        /// Why it cannot be run.
+        reason: String,
+    },
+}
+
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+/// Applies `key.path=value` overrides to a TOML document, keeping its layout so
+/// that later errors still point at the right lines.
+fn apply_overrides(text: &str, overrides: &[String]) -> Result<String, CaseError> {
+    use toml_edit::{DocumentMut, Item, Table, Value};
+    if overrides.is_empty() {
+        return Ok(text.to_owned());
+    }
+    // A syntax error is reported by the plain parse afterwards, with its position.
+    let Ok(mut doc) = text.parse::<DocumentMut>() else {
+        return Ok(text.to_owned());
+    };
+    for assignment in overrides {
+        let err = |reason: &str| CaseError::Override {
+            assignment: assignment.clone(),
+            reason: reason.to_owned(),
+        };
+        let (path, raw) = assignment
+            .split_once('=')
+            .ok_or_else(|| err("expected key.path=value"))?;
+        let keys: Vec<&str> = path.trim().split('.').map(str::trim).collect();
+        if keys.iter().any(|k| k.is_empty()) {
+            return Err(err("empty key in the path"));
+        }
+        let raw = raw.trim();
+        let value: Value = raw.parse::<Value>().unwrap_or_else(|_| Value::from(raw));
+        let (last, parents) = keys.split_last().ok_or_else(|| err("empty key"))?;
+        let mut table: &mut Table = doc.as_table_mut();
+        for key in parents {
+            let entry = table.entry(key).or_insert_with(|| {
+                let mut t = Table::new();
+                t.set_implicit(true);
+                Item::Table(t)
+            });
+            table = match entry {
+                Item::Table(t) => t,
+                _ => return Err(err(&format!("'{key}' is not a table"))),
+            };
+        }
+        table.insert(last, Item::Value(value));
+    }
+    Ok(doc.to_string())
+}
+
+impl Case {
+    /// Reads, parses (with `overrides` applied) and validates a case file.
+    pub fn load(path: &Path, overrides: &[String]) -> Result<Self, CaseError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        let mut case = Self::parse(&text, &file, overrides)?;
+        if case.name.is_empty() {
+            case.name = path
+                .file_stem()
+                .map_or_else(|| "case".into(), |s| s.to_string_lossy().into_owned());
+        }
+        case.validate(&file)?;
+        Ok(case)
+    }
+
+    /// Parses a case from TOML text (`file` names it in errors). Does not validate.
+    pub fn parse(text: &str, file: &str, overrides: &[String]) -> Result<Self, CaseError> {
+        let text = apply_overrides(text, overrides)?;
+        toml::from_str::<Case>(&text).map_err(|e| {
+            let (line, column) = e.span().map_or((0, 0), |s| line_column(&text, s.start));
+            CaseError::Parse {
+                file: file.to_owned(),
+                line,
+                column,
+                message: e.message().replace('\n', " ").trim().to_owned(),
+            }
+        })
+    }
+
+    /// Depth H (m).
+    pub fn depth(&self) -> Real {
+        self.tank.depth
+    }
+
+    /// Gravity g (m/s^2).
+    pub fn gravity(&self) -> Real {
+        self.tank.gravity
+    }
+
+    /// The time unit of the paper's dimensionless form, sqrt(H/g) (s).
+    pub fn time_scale(&self) -> Real {
+        (self.tank.depth / self.tank.gravity).sqrt()
+    }
+
+    /// The characteristic wave of the scene: (wavelength (m), amplitude (m), omega (rad/s)),
+    /// from the standing wave or from the wave maker (amplitude by Biesel's transfer function).
+    pub fn characteristic_wave(&self) -> Option<(Real, Real, Real)> {
+        let (h, g) = (self.depth(), self.gravity());
+        if let Some(InitialCondition::StandingWave(s)) = &self.initial {
+            let l = s.wavelength.unwrap_or(self.tank.length);
+            return Some((l, s.amplitude, theory::omega_from_wavelength(l, h, g)));
+        }
+        if let Some(w) = &self.wavemaker {
+            let wm = crate::wavemaker::Wavemaker::new(w, h, g);
+            return Some((w.wavelength(h, g), 0.5 * wm.biesel_wave_height(g), wm.omega));
+        }
+        None
+    }
+
+    /// Checks that the case is physically possible and runnable, before any work.
+    pub fn validate(&self, file: &str) -> Result<(), CaseError> {
+        let bad = |field: &str, value: Real, reason: &str| CaseError::Invalid {
+            file: file.to_owned(),
+            field: field.to_owned(),
+            value: format!("{value}"),
+            reason: reason.to_owned(),
+        };
+        let finite_pos = |field: &str, v: Real| -> Result<(), CaseError> {
+            if !v.is_finite() || v <= 0.0 {
+                Err(bad(field, v, "must be a positive finite number"))
+            } else {
+                Ok(())
+            }
+        };
+        let t = &self.tank;
+        finite_pos("tank.depth", t.depth)?;
+        finite_pos("tank.length", t.length)?;
+        finite_pos("tank.gravity", t.gravity)?;
+        finite_pos("tank.density", t.density)?;
+        if let Some(f) = t.freeboard {
+            finite_pos("tank.freeboard", f)?;
+        }
+        let h = t.depth;
+        if let Some(w) = &self.wavemaker {
+            let (name, p) = match w {
+                WavemakerSpec::Piston(_) => ("wavemaker.piston", ""),
+                WavemakerSpec::Flap(_) => ("wavemaker.flap", ""),
+            };
+            let _ = p;
+            let stroke = w.stroke();
+            if !stroke.is_finite() || stroke < 0.0 {
+                return Err(bad(
+                    &format!("{name}.stroke"),
+                    stroke,
+                    "must be zero or positive (m)",
+                ));
+            }
+            if 0.5 * stroke >= t.length {
+                return Err(bad(
+                    &format!("{name}.stroke"),
+                    stroke,
+                    "half the stroke reaches the end wall",
+                ));
+            }
+            match w.wavelength_period() {
+                (Some(_), Some(_)) => {
+                    return Err(bad(
+                        &format!("{name}.period"),
+                        w.omega(h, t.gravity),
+                        "give wavelength or period, not both",
+                    ))
+                }
+                (None, None) => {
+                    return Err(CaseError::Invalid {
+                        file: file.to_owned(),
+                        field: format!("{name}.wavelength"),
+                        value: "(missing)".into(),
+                        reason: "give the wavelength (m) or the period (s)".into(),
+                    })
+                }
+                (Some(l), None) => finite_pos(&format!("{name}.wavelength"), l)?,
+                (None, Some(p)) => finite_pos(&format!("{name}.period"), p)?,
+            }
+            let tau = w.ramp();
+            if !tau.is_finite() || tau < 0.0 {
+                return Err(bad(
+                    &format!("{name}.ramp"),
+                    tau,
+                    "must be zero (no ramp) or positive (s)",
+                ));
+            }
+            if let WavemakerSpec::Flap(f) = w {
+                if !f.hinge_height.is_finite() || f.hinge_height < 0.0 || f.hinge_height >= h {
+                    return Err(bad(
+                        "wavemaker.flap.hinge_height",
+                        f.hinge_height,
+                        "the hinge must be at or above the bottom and below the still water level",
+                    ));
+                }
+                // The stroke at the still water level turns the flap by atan(S/2 / (H - h_f)).
+                if 0.5 * stroke >= h - f.hinge_height {
+                    return Err(bad(
+                        "wavemaker.flap.stroke",
+                        stroke,
+                        "the flap would turn by more than 45 degrees about its hinge",
+                    ));
+                }
+            }
+            let amp = 0.5
+                * crate::wavemaker::Wavemaker::new(w, h, t.gravity).biesel_wave_height(t.gravity);
+            if amp >= h {
+                return Err(bad(
+                    &format!("{name}.stroke"),
+                    stroke,
+                    &format!("Biesel's linear wave amplitude {amp:.3} m would empty the tank (depth {h} m)"),
+                ));
+            }
+        }
+        if let Some(InitialCondition::StandingWave(s)) = &self.initial {
+            finite_pos("initial.standing_wave.amplitude", s.amplitude)?;
+            if s.amplitude >= h {
+                return Err(bad(
+                    "initial.standing_wave.amplitude",
+                    s.amplitude,
+                    "an amplitude at or above the depth empties the tank",
+                ));
+            }
+            if let Some(l) = s.wavelength {
+                finite_pos("initial.standing_wave.wavelength", l)?;
+                // Free-slip walls at both ends admit the modes cos(kx) with L = n lambda/2.
+                let n = 2.0 * t.length / l;
+                if (n - n.round()).abs() > 1e-6 {
+                    return Err(bad(
+                        "initial.standing_wave.wavelength",
+                        l,
+                        "the tank length must be a whole number of half wavelengths",
+                    ));
+                }
+            }
+        }
+        if let Some(s) = &self.sph {
+            if !s.resolution.is_finite() || s.resolution < 4.0 {
+                return Err(bad(
+                    "sph.resolution",
+                    s.resolution,
+                    "H/dx must be at least 4 (dx larger than a quarter of the depth)",
+                ));
+            }
+            let dx = s.dx(h);
+            let nx = t.length / dx;
+            if (nx - nx.round()).abs() > 1e-6 * nx.max(1.0) {
+                return Err(bad(
+                    "sph.resolution",
+                    s.resolution,
+                    &format!("the tank length {} m is not a whole number of particle spacings dx = {dx} m", t.length),
+                ));
+            }
+            if !(1.0..=3.0).contains(&s.h_over_dx) {
+                return Err(bad("sph.h_over_dx", s.h_over_dx, "h/dx must lie in [1, 3]"));
+            }
+            for (field, v) in [
+                ("sph.alpha", s.alpha),
+                ("sph.delta", s.delta),
+                ("sph.xsph", s.xsph),
+            ] {
+                if !v.is_finite() || !(0.0..=1.0).contains(&v) {
+                    return Err(bad(field, v, "must lie in [0, 1]"));
+                }
+            }
+            finite_pos("sph.c0_factor", s.c0_factor)?;
+            finite_pos("sph.cfl", s.cfl)?;
+            if let Some(dt) = s.dt {
+                finite_pos("sph.dt", dt)?;
+            }
+            let limit = sph_time_step_limit(s, h, t.gravity);
+            let dt = self.sph_dt().unwrap_or(Real::NAN);
+            if dt > limit.dt * (1.0 + 1e-9) {
+                let field = if s.dt.is_some() { "sph.dt" } else { "sph.cfl" };
+                let value = if s.dt.is_some() { dt } else { s.cfl };
+                return Err(bad(
+                    field,
+                    value,
+                    &format!(
+                        "the time step {dt:.3e} s is above the {} limit {:.3e} s",
+                        limit.reason, limit.dt
+                    ),
+                ));
+            }
+        }
+        if let Some(b) = &self.bem {
+            finite_pos("bem.nodes_per_wavelength", b.nodes_per_wavelength)?;
+            finite_pos("bem.steps_per_period", b.steps_per_period)?;
+        }
+        let o = &self.output;
+        finite_pos("output.t_end", o.t_end)?;
+        finite_pos("output.interval", o.interval)?;
+        for (i, &s) in o.snapshots.iter().enumerate() {
+            if !s.is_finite() || s < 0.0 || s > o.t_end {
+                return Err(bad(
+                    &format!("output.snapshots[{i}]"),
+                    s,
+                    "a snapshot time must lie in [0, t_end]",
+                ));
+            }
+        }
+        for (i, p) in o.probes.iter().enumerate() {
+            if !p.x.is_finite() || p.x <= 0.0 || p.x >= t.length {
+                return Err(bad(
+                    &format!("output.probes[{i}].x"),
+                    p.x,
+                    "a probe must lie inside the tank, 0 < x < length",
+                ));
+            }
+            if p.name.is_empty() || p.name.contains(',') || p.name == "t" {
+                return Err(CaseError::Invalid {
+                    file: file.to_owned(),
+                    field: format!("output.probes[{i}].name"),
+                    value: format!("{:?}", p.name),
+                    reason: "a probe name must be non-empty, not 't', and contain no comma".into(),
+                });
+            }
+            if o.probes[..i].iter().any(|q| q.name == p.name) {
+                return Err(CaseError::Invalid {
+                    file: file.to_owned(),
+                    field: format!("output.probes[{i}].name"),
+                    value: format!("{:?}", p.name),
+                    reason: "two probes have this name".into(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The SPH time step (s): the explicit `sph.dt`, or cfl dx / c0.
+    pub fn sph_dt(&self) -> Option<Real> {
+        let s = self.sph.as_ref()?;
+        let h = self.depth();
+        let c0 = s.c0_factor * (self.gravity() * h).sqrt();
+        Some(s.dt.unwrap_or(s.cfl * s.dx(h) / c0))
+    }
+}
+
+/// The stability limit on the SPH time step and which condition sets it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeStepLimit {
+    /// The largest stable dt (s).
+    pub dt: Real,
+    /// Which condition: "acoustic", "gravity" or "viscous".
+    pub reason: &'static str,
+}
+
+/// Stability limits of the explicit RK4 delta-SPH step: acoustic dt <= 3.5 dx/c0
+/// (the paper's RK4 value, its 286 H/dx steps per 100 sqrt(H/g), with a 10% margin
+/// that lets a user go to CFL 3.85 but no further), gravity dt <= 0.25 sqrt(h/g), viscous
+/// dt <= 0.125 h^2/nu (Monaghan 2005), nu from eq. (6).
+pub fn sph_time_step_limit(s: &SphParams, depth: Real, g: Real) -> TimeStepLimit {
+    let dx = s.dx(depth);
+    let h = s.h_over_dx * dx;
+    let c0 = s.c0_factor * (g * depth).sqrt();
+    let acoustic = 3.85 * dx / c0;
+    let gravity = 0.25 * (h / g).sqrt();
+    let nu = theory::sph_viscosity(s.alpha, c0, h);
+    let viscous = if nu > 0.0 {
+        0.125 * h * h / nu
+    } else {
+        Real::INFINITY
+    };
+    let mut lim = TimeStepLimit {
+        dt: acoustic,
+        reason: "acoustic (CFL 3.85 dx/c0 with RK4)",
+    };
+    if gravity < lim.dt {
+        lim = TimeStepLimit {
+            dt: gravity,
+            reason: "gravity (0.25 sqrt(h/g))",
+        };
+    }
+    if viscous < lim.dt {
+        lim = TimeStepLimit {
+            dt: viscous,
+            reason: "viscous (0.125 h^2/nu)",
+        };
+    }
+    lim
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"
+[tank]
+depth = 1.0
+length = 2.0
+[sph]
+resolution = 20
+[output]
+t_end = 1.0
+interval = 0.1
+"#;
+
+    #[test]
+    fn minimal_case_parses_with_defaults() {
+        let c = Case::parse(MINIMAL, "m.toml", &[]).expect("parses");
+        c.validate("m.toml").expect("valid");
+        let s = c.sph.as_ref().expect("sph");
+        assert_eq!(s.alpha, 0.01);
+        assert_eq!(s.cfl, 3.5);
+        assert!(c.wavemaker.is_none() && c.bem.is_none());
+    }
+
+    #[test]
+    fn unknown_key_names_line_and_column() {
+        let text = MINIMAL.replace("resolution = 20", "resolution = 20\nalpah = 0.02");
+        let e = Case::parse(&text, "m.toml", &[]).expect_err("unknown key");
+        let CaseError::Parse { line, message, .. } = &e else {
+            panic!("{e}")
+        };
+        assert_eq!(*line, 7, "{e}");
+        assert!(message.contains("alpah"), "{e}");
+    }
+
+    #[test]
+    fn overrides_set_nested_values() {
+        let c = Case::parse(
+            MINIMAL,
+            "m.toml",
+            &["sph.alpha=0.05".into(), "output.t_end=3".into()],
+        )
+        .expect("ok");
+        assert_eq!(c.sph.as_ref().map(|s| s.alpha), Some(0.05));
+        assert_eq!(c.output.t_end, 3.0);
+        let e = Case::parse(MINIMAL, "m.toml", &["sph.alpah=0.05".into()]).expect_err("typo");
+        assert!(e.to_string().contains("alpah"), "{e}");
+    }
+
+    #[test]
+    fn impossible_values_are_named() {
+        for (set, field) in [
+            ("tank.depth=-1", "tank.depth"),
+            ("sph.resolution=3", "sph.resolution"),
+            ("sph.cfl=5", "sph.cfl"),
+            ("output.t_end=0", "output.t_end"),
+        ] {
+            let c = Case::parse(MINIMAL, "m.toml", &[set.into()]).expect("parses");
+            let e = c.validate("m.toml").expect_err(set);
+            assert!(e.to_string().contains(field), "{set}: {e}");
+        }
+    }
+}

@@ -1,0 +1,172 @@
+//! Output files of a run (DESIGN section 8): whole files written atomically
+//! (temporary name, fsync, rename), time series appended one whole line at a time
+//! and flushed, so that a killed run never leaves half a file or half a line.
+
+use std::fs::{File, OpenOptions};
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+use crate::math::Real;
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same folder,
+/// flushed to disk, then renamed over `path`.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    {
+        let mut f = File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+    }
+    std::fs::rename(&tmp, path)
+}
+
+/// A CSV time series: the header is written when the file is created, and each
+/// row is formatted in full, then written with one `write` call and flushed.
+#[derive(Debug)]
+pub struct SeriesWriter {
+    file: File,
+    columns: usize,
+}
+
+impl SeriesWriter {
+    /// Creates (truncates) the file and writes its header line.
+    pub fn create(path: &Path, header: &[&str]) -> io::Result<Self> {
+        let mut file = OpenOptions::new()
+            .create(true)
+            .write(true)
+            .truncate(true)
+            .open(path)?;
+        file.write_all(format!("{}\n", header.join(",")).as_bytes())?;
+        file.flush()?;
+        Ok(Self {
+            file,
+            columns: header.len(),
+        })
+    }
+
+    /// Opens an existing series for appending (used by a resumed run).
+    pub fn append(path: &Path, columns: usize) -> io::Result<Self> {
+        let file = OpenOptions::new().append(true).open(path)?;
+        Ok(Self { file, columns })
+    }
+
+    /// Appends one row; values are written with 10 significant digits.
+    pub fn row(&mut self, values: &[Real]) -> io::Result<()> {
+        debug_assert_eq!(values.len(), self.columns);
+        let mut line = String::with_capacity(16 * values.len());
+        for (i, v) in values.iter().enumerate() {
+            if i > 0 {
+                line.push(',');
+            }
+            line.push_str(&format_real(*v));
+        }
+        line.push('\n');
+        self.file.write_all(line.as_bytes())?;
+        self.file.flush()
+    }
+}
+
+/// A number as written in the CSV files: 10 significant digits, exponent form.
+pub fn format_real(v: Real) -> String {
+    if v == 0.0 {
+        "0".to_owned()
+    } else {
+        format!("{v:.9e}")
+    }
+}
+
+/// The file name of a snapshot at time `t`: `surface/<t>.csv` with t in seconds, 4 decimals.
+pub fn snapshot_name(t: Real) -> String {
+    format!("{t:.4}.csv")
+}
+
+/// Writes a free-surface snapshot `x,eta` atomically.
+pub fn write_surface(
+    dir: &Path,
+    t: Real,
+    x: &[Real],
+    eta: &[Real],
+    header_comment: &str,
+) -> io::Result<PathBuf> {
+    let sub = dir.join("surface");
+    std::fs::create_dir_all(&sub)?;
+    let mut text = String::new();
+    if !header_comment.is_empty() {
+        for line in header_comment.lines() {
+            text.push_str("# ");
+            text.push_str(line);
+            text.push('\n');
+        }
+    }
+    text.push_str("x,eta\n");
+    for (a, b) in x.iter().zip(eta) {
+        text.push_str(&format!("{},{}\n", format_real(*a), format_real(*b)));
+    }
+    let path = sub.join(snapshot_name(t));
+    write_atomic(&path, text.as_bytes())?;
+    Ok(path)
+}
+
+/// Reads a CSV written by this module (lines starting with '#' skipped):
+/// the header's names and the columns.
+pub fn read_csv(path: &Path) -> io::Result<(Vec<String>, Vec<Vec<Real>>)> {
+    let text = std::fs::read_to_string(path)?;
+    let mut lines = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
+    let header: Vec<String> = lines
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .map(|s| s.trim().to_owned())
+        .collect();
+    let mut cols = vec![Vec::new(); header.len()];
+    for line in lines {
+        for (c, v) in cols.iter_mut().zip(line.split(',')) {
+            let x = v.trim().parse::<Real>().map_err(|e| {
+                io::Error::new(
+                    io::ErrorKind::InvalidData,
+                    format!("{}: {e}", path.display()),
+                )
+            })?;
+            c.push(x);
+        }
+    }
+    Ok((header, cols))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_whole_file() {
+        let dir = std::env::temp_dir().join(format!("nwt-out-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let p = dir.join("a.json");
+        write_atomic(&p, b"first").expect("write");
+        write_atomic(&p, b"second").expect("write");
+        assert_eq!(std::fs::read_to_string(&p).expect("read"), "second");
+        let leftovers: Vec<_> = std::fs::read_dir(&dir)
+            .expect("ls")
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+            .collect();
+        assert!(leftovers.is_empty());
+        let mut s = SeriesWriter::create(&dir.join("e.csv"), &["t", "a"]).expect("csv");
+        s.row(&[0.0, 1.5]).expect("row");
+        s.row(&[0.1, -2.0]).expect("row");
+        let (h, c) = read_csv(&dir.join("e.csv")).expect("read");
+        assert_eq!(h, vec!["t", "a"]);
+        assert_eq!(c[1], vec![1.5, -2.0]);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
