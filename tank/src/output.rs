@@ -170,3 +170,44 @@ mod tests {
         std::fs::remove_dir_all(&dir).ok();
     }
 }
+
+/// The run summary, `summary.json` (DESIGN section 8). Solver-specific figures
+/// (regridding settings, drifts, ...) go in `extra`, flattened into the same object.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Summary {
+    /// Case name.
+    pub case: String,
+    /// "sph", "bem" or "coupled".
+    pub solver: String,
+    /// "completed", or "stopped: <why>".
+    pub status: String,
+    /// H/dx for the SPH, nodes per wavelength for the BEM.
+    pub resolution: Real,
+    /// SPH fluid particles.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub particles: Option<usize>,
+    /// BEM nodes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nodes: Option<usize>,
+    /// Time steps taken.
+    pub steps: u64,
+    /// Time step (s) (the last one, for an adaptive step).
+    pub dt: Real,
+    /// Simulated time reached (s).
+    pub t_end: Real,
+    /// Wall-clock time of the run (s).
+    pub wall_time: Real,
+    /// Threads used.
+    pub threads: usize,
+    /// Further solver-specific keys.
+    #[serde(flatten)]
+    pub extra: serde_json::Map<String, serde_json::Value>,
+}
+
+impl Summary {
+    /// Writes `dir/summary.json` atomically.
+    pub fn write(&self, dir: &Path) -> io::Result<()> {
+        let text = serde_json::to_string_pretty(self).map_err(io::Error::other)?;
+        write_atomic(&dir.join("summary.json"), format!("{text}\n").as_bytes())
+    }
+}
