@@ -6,6 +6,7 @@
 
 #![warn(missing_docs)]
 
+pub mod advice;
 pub mod case;
 pub mod math;
 pub mod metrics;

@@ -110,7 +110,8 @@ pub fn tadjbakhsh_keller_omega(k: Real, depth: Real, amplitude: Real, g: Real) -
 }
 
 /// Water-depth regime as the paper's mu = 2 pi H / lambda = kH (Section 3.2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Regime {
     /// mu > 3.
     Deep,

@@ -1,0 +1,1347 @@
+//! The physics-aware adviser behind `nwt check` (issue 8): before a long run,
+//! derive from a case the figures that decide whether the run can give a
+//! trustworthy answer, and warn, with the reason and a fix, where the paper's
+//! limits or linear theory say it cannot.
+//!
+//! The limits are those of Antuono, Colagrossi, Marrone & Lugni (2011):
+//! over-damping when the wave amplitude is below one particle spacing (A/dx < 1,
+//! Section 3.1, Figs. 2 and 4), lambda/dx > 100 for accurate propagation
+//! (Section 3.2), the viscous damping per period beta*T of Lighthill's eq. (9)
+//! with the numerical viscosity of eq. (6) (Tables 1-3), and c0 = 10 sqrt(gH)
+//! because sqrt(gH) bounds the celerity of linear waves. To these the adviser
+//! adds the reflection from the end wall (linear group velocity) and Miche's
+//! breaking limit for the BEM, which cannot go past an overturning crest.
+//!
+//! Wall time and memory are estimated only from measured [`Costs`] (the
+//! calibration run `nwt check --calibrate`); nothing here is a hard-coded
+//! measurement.
+//!
+//! TODO(coupling): issue 8 also asks for a warning when a coupled case's overlap
+//! zone is shorter than a stated fraction of the wavelength, or when its SPH
+//! domain does not contain the predicted breaking point. The case schema has no
+//! coupling section yet, so a coupled case is costed here as a BEM run and an SPH
+//! run over the whole tank (an upper bound), and those two warnings wait for the
+//! schema.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+use crate::case::{BemParams, Case, InitialCondition, SphParams};
+use crate::math::{Real, PI};
+use crate::theory::{self, Regime};
+use crate::wavemaker::Wavemaker;
+
+/// Below this A/dx the SPH over-damps the wave (the paper's Fig. 2: A/dx = 0.5 and 1
+/// decay much faster than eq. (9); Fig. 4: DW_07 at A/dx = 0.75).
+pub const AMPLITUDE_DX_MIN: Real = 1.0;
+/// The A/dx suggested as a fix: the paper finds agreement with eq. (9) for A/dx > 2.
+pub const AMPLITUDE_DX_TARGET: Real = 2.0;
+/// Particles per wavelength needed for accurate propagation (the paper, Section 3.2).
+pub const WAVELENGTH_DX_MIN: Real = 100.0;
+/// Largest acceptable beta*T: the kinetic energy then loses at most
+/// 1 - exp(-0.02) = 2% per period (the amplitude about 1%), 21% over 12 periods.
+pub const BETA_T_MAX: Real = 0.02;
+/// The smallest artificial-viscosity coefficient of the paper's range [0.01, 0.05].
+pub const ALPHA_MIN: Real = 0.01;
+/// c0 must be at least this multiple of the largest expected speed (the paper's
+/// c0 = 10 sqrt(gH) keeps the density fluctuations near 1%).
+pub const C0_SPEED_RATIO_MIN: Real = 10.0;
+/// Miche's limit of a progressive wave: H_w/lambda <= 0.142 tanh(kH).
+pub const MICHE_COEFFICIENT: Real = 0.142;
+/// Limit of a standing wave in deep water (Penney & Price 1952): H_w/lambda <= 0.218;
+/// multiplied here by tanh(kH) as Miche's is, a rough guide in finite depth.
+pub const STANDING_BREAKING_COEFFICIENT: Real = 0.218;
+/// Fewest BEM elements assumed on each vertical wall of the node estimate.
+pub const BEM_MIN_ELEMENTS_PER_DEPTH: Real = 10.0;
+
+/// The stable identifiers of the warnings, for scripts.
+pub const WARNING_CODES: &[&str] = &[
+    "over-damping",
+    "coarse-wavelength",
+    "viscous-damping",
+    "end-wall-reflection",
+    "low-sound-speed",
+    "breaking-bem",
+    "no-sph-parameters",
+];
+
+/// Which solver the case is to be run with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Solver {
+    /// The delta-SPH solver over the whole tank.
+    Sph,
+    /// The BEM-MEL solver over the whole tank.
+    Bem,
+    /// BEM far field and SPH near field.
+    Coupled,
+}
+
+impl Solver {
+    /// Whether particles are involved.
+    pub fn uses_sph(self) -> bool {
+        matches!(self, Self::Sph | Self::Coupled)
+    }
+    /// Whether boundary elements are involved.
+    pub fn uses_bem(self) -> bool {
+        matches!(self, Self::Bem | Self::Coupled)
+    }
+    /// "sph", "bem" or "coupled", as in summary.json.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Sph => "sph",
+            Self::Bem => "bem",
+            Self::Coupled => "coupled",
+        }
+    }
+}
+
+impl fmt::Display for Solver {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Solver {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "sph" => Ok(Self::Sph),
+            "bem" => Ok(Self::Bem),
+            "coupled" => Ok(Self::Coupled),
+            other => Err(format!(
+                "unknown solver '{other}': expected sph, bem or coupled"
+            )),
+        }
+    }
+}
+
+/// Measured costs of the solvers on this machine, from `nwt check --calibrate`.
+///
+/// The BEM step is modelled as a n^2 + b n^3 for n nodes: the assembly of the
+/// dense influence matrix (quadrature of every node pair, n^2) plus its LU
+/// factorization (2/3 n^3 flops). Both coefficients are per whole time step, so
+/// that they include however many solves the time stepping does per step.
+/// A figure that is not finite and positive is unknown, and the estimate that
+/// needs it is not made.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Costs {
+    /// SPH wall time per fluid particle per RK4 step, all four stages, ghosts and
+    /// neighbour search included (microseconds).
+    pub us_per_particle_step: Real,
+    /// BEM wall time per step per node^2, the assembly term a (microseconds).
+    pub us_per_bem_step_per_node2: Real,
+    /// BEM wall time per step per node^3, the LU term b (microseconds).
+    pub us_per_bem_step_per_node3: Real,
+    /// SPH memory per fluid particle, ghosts, neighbour lists and RK4 stages included (bytes).
+    pub bytes_per_particle: Real,
+    /// BEM memory per node^2: the dense matrix and its factors (bytes; 16 for one
+    /// double-precision matrix plus its LU copy).
+    pub bytes_per_bem_node2: Real,
+    /// Threads the figures were measured with (0 if unknown).
+    pub threads: usize,
+}
+
+impl Costs {
+    /// No measurement: no wall time or memory is estimated, and the report asks
+    /// for `nwt check --calibrate`.
+    pub fn unknown() -> Self {
+        Self {
+            us_per_particle_step: Real::NAN,
+            us_per_bem_step_per_node2: Real::NAN,
+            us_per_bem_step_per_node3: Real::NAN,
+            bytes_per_particle: Real::NAN,
+            bytes_per_bem_node2: Real::NAN,
+            threads: 0,
+        }
+    }
+
+    /// Whether the SPH wall time can be estimated.
+    pub fn sph_time_known(&self) -> bool {
+        known(self.us_per_particle_step)
+    }
+
+    /// Whether the BEM wall time can be estimated (at least one of the two terms
+    /// measured, the other finite and not negative).
+    pub fn bem_time_known(&self) -> bool {
+        let (a, b) = (
+            self.us_per_bem_step_per_node2,
+            self.us_per_bem_step_per_node3,
+        );
+        a.is_finite() && b.is_finite() && a >= 0.0 && b >= 0.0 && a + b > 0.0
+    }
+
+    /// Wall time of one BEM step with `nodes` nodes (microseconds): a n^2 + b n^3.
+    pub fn bem_step_us(&self, nodes: Real) -> Real {
+        self.us_per_bem_step_per_node2 * nodes * nodes
+            + self.us_per_bem_step_per_node3 * nodes * nodes * nodes
+    }
+
+    /// Fits the BEM step model a n^2 + b n^3 to measured `(nodes, microseconds per
+    /// step)` samples by least squares on the relative error, both coefficients kept
+    /// non-negative. Returns `(a, b)`, or `None` with fewer than two distinct node counts.
+    pub fn fit_bem_step(samples: &[(Real, Real)]) -> Option<(Real, Real)> {
+        let good: Vec<(Real, Real)> = samples
+            .iter()
+            .copied()
+            .filter(|&(n, t)| known(n) && known(t))
+            .collect();
+        let first = good.first()?.0;
+        if !good.iter().any(|&(n, _)| (n - first).abs() > 1e-9 * first) {
+            return None;
+        }
+        let (mut s11, mut s12, mut s22, mut r1, mut r2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for &(n, t) in &good {
+            let (x1, x2, w) = (n * n, n * n * n, 1.0 / (t * t));
+            s11 += w * x1 * x1;
+            s12 += w * x1 * x2;
+            s22 += w * x2 * x2;
+            r1 += w * x1 * t;
+            r2 += w * x2 * t;
+        }
+        let det = s11 * s22 - s12 * s12;
+        if !(det > 1e-12 * s11 * s22) {
+            return None;
+        }
+        let a = (r1 * s22 - r2 * s12) / det;
+        let b = (s11 * r2 - s12 * r1) / det;
+        Some(if a < 0.0 {
+            (0.0, r2 / s22)
+        } else if b < 0.0 {
+            (r1 / s11, 0.0)
+        } else {
+            (a, b)
+        })
+    }
+}
+
+fn known(x: Real) -> bool {
+    x.is_finite() && x > 0.0
+}
+
+/// Where the characteristic wave of the case comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WaveSource {
+    /// A progressive wave from the wave maker; its height from Biesel's transfer function.
+    Wavemaker,
+    /// The initial standing wave of eq. (8).
+    StandingWave,
+}
+
+/// The characteristic wave of the case, by linear theory.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WaveQuantities {
+    /// Wave maker or standing wave.
+    pub source: WaveSource,
+    /// Wavelength lambda (m).
+    pub wavelength: Real,
+    /// Wave number k = 2 pi / lambda (1/m).
+    pub wavenumber: Real,
+    /// Angular frequency omega (rad/s), from omega^2 = g k tanh(kH).
+    pub omega: Real,
+    /// Period T = 2 pi / omega (s).
+    pub period: Real,
+    /// Amplitude A (m): half of Biesel's wave height, or the standing wave's amplitude.
+    pub amplitude: Real,
+    /// Wave height H_w = 2A (m).
+    pub wave_height: Real,
+    /// Biesel's transfer function H_w/S (wave height over full stroke, dimensionless);
+    /// only for a wave maker.
+    pub biesel_height_over_stroke: Option<Real>,
+    /// kH, the paper's mu = 2 pi H / lambda (dimensionless).
+    pub kh: Real,
+    /// Deep (mu > 3), intermediate or shallow (mu <= 0.3) water, as the paper.
+    pub regime: Regime,
+    /// Steepness gamma = 2 pi A / lambda = kA (dimensionless).
+    pub steepness: Real,
+    /// Nonlinearity eps = 2A/H (dimensionless).
+    pub eps: Real,
+    /// Ursell number Ur = H_w lambda^2 / H^3 (dimensionless); above about 26 a shallow
+    /// wave is not a Stokes wave, and linear theory (Biesel's height) is only a guide.
+    pub ursell: Real,
+    /// Wave height over wavelength H_w/lambda (dimensionless).
+    pub height_over_wavelength: Real,
+    /// The breaking limit of H_w/lambda (dimensionless): Miche's 0.142 tanh(kH) for a
+    /// progressive wave, 0.218 tanh(kH) for a standing wave.
+    pub breaking_limit: Real,
+    /// Phase speed omega/k (m/s).
+    pub phase_speed: Real,
+    /// Linear group velocity d omega/dk (m/s): the speed of the wave front.
+    pub group_velocity: Real,
+    /// sqrt(gH) (m/s): the fastest linear wave, the forerunner, and the bound of the celerity.
+    pub shallow_water_speed: Real,
+    /// Largest orbital velocity of linear theory at the crest, omega A / tanh(kH) (m/s).
+    pub orbital_velocity: Real,
+    /// Largest paddle velocity omega S/2 at the still water level (m/s); only for a wave maker.
+    pub paddle_velocity: Option<Real>,
+    /// Wave periods in the run, t_end / T (dimensionless).
+    pub periods_in_run: Real,
+}
+
+/// When a wave maker's wave train reaches the end wall and comes back. Times are
+/// counted from t = 0 (s); a ramp of duration tau delays the front by about tau/2,
+/// which is not subtracted, so the times are on the early (safe) side.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Propagation {
+    /// The wave front (linear group velocity) reaches the end wall, L/c_g (s).
+    pub front_at_end_wall: Real,
+    /// The fastest forerunner (sqrt(gH)) reaches the end wall, L/sqrt(gH) (s).
+    pub forerunner_at_end_wall: Real,
+    /// The reflected front comes back to the paddle, 2L/c_g (s).
+    pub front_back_at_paddle: Real,
+    /// The reflected forerunner comes back to the paddle, 2L/sqrt(gH) (s).
+    pub forerunner_back_at_paddle: Real,
+    /// Arrivals at each probe.
+    pub probes: Vec<ProbeArrival>,
+}
+
+/// When the wave train reaches one probe, and when its reflection does.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ProbeArrival {
+    /// The probe's name.
+    pub name: String,
+    /// Its position (m).
+    pub x: Real,
+    /// The front arrives, x/c_g (s).
+    pub front: Real,
+    /// The front reflected by the end wall arrives, (2L - x)/c_g (s).
+    pub front_back: Real,
+    /// The forerunner reflected by the end wall arrives, (2L - x)/sqrt(gH) (s).
+    pub forerunner_back: Real,
+}
+
+/// What the SPH run would be.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SphQuantities {
+    /// Particles along the depth, H/dx.
+    pub resolution: Real,
+    /// Particle spacing dx (m).
+    pub dx: Real,
+    /// Smoothing length h (m).
+    pub smoothing_length: Real,
+    /// Particles per wavelength lambda/dx, if there is a wave.
+    pub wavelength_dx: Option<Real>,
+    /// Amplitude over particle spacing A/dx, if there is a wave.
+    pub amplitude_dx: Option<Real>,
+    /// Fluid particles (L/dx)(H/dx).
+    pub particles: u64,
+    /// Sound speed c0 (m/s).
+    pub c0: Real,
+    /// Time step (s).
+    pub dt: Real,
+    /// Time steps to t_end.
+    pub steps: u64,
+    /// Numerical kinematic viscosity nu = alpha c0 h / 8 (m^2/s), eq. (6).
+    pub viscosity: Real,
+    /// Lighthill's damping rate of the kinetic energy beta = 4 nu k^2 (1/s), eq. (9).
+    pub beta: Option<Real>,
+    /// beta T, the damping per period of Tables 1-3 (dimensionless).
+    pub beta_t: Option<Real>,
+    /// Fraction of the kinetic energy lost per period, 1 - exp(-beta T).
+    pub energy_loss_per_period: Option<Real>,
+    /// Fraction of the amplitude left at t_end by eq. (9), exp(-beta t_end / 2).
+    pub amplitude_left_at_t_end: Option<Real>,
+    /// The largest expected speed: max(sqrt(gH), orbital velocity, paddle velocity) (m/s).
+    pub largest_speed: Real,
+    /// c0 over the largest expected speed (dimensionless); should be at least 10.
+    pub c0_over_largest_speed: Real,
+}
+
+/// What the BEM run would be.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BemQuantities {
+    /// Free-surface nodes per wavelength.
+    pub nodes_per_wavelength: Real,
+    /// Whether the case has no `[bem]` section and the defaults were assumed.
+    pub defaults_assumed: bool,
+    /// Free-surface and bottom node spacing lambda / nodes_per_wavelength (m).
+    pub spacing: Real,
+    /// Spacing on the paddle and the end wall, min(spacing, H/10) (m).
+    pub wall_spacing: Real,
+    /// Free-surface nodes.
+    pub free_surface_nodes: u64,
+    /// All nodes: free surface, bottom, paddle and end wall, each segment with its
+    /// own end nodes (double nodes at the corners).
+    pub nodes: u64,
+    /// Time step T / steps_per_period (s), if there is a wave.
+    pub dt: Option<Real>,
+    /// Time steps to t_end.
+    pub steps: Option<u64>,
+}
+
+/// Wall time and memory from measured costs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CostEstimate {
+    /// SPH wall time (s).
+    pub sph_wall_time: Option<Real>,
+    /// SPH memory (bytes).
+    pub sph_memory: Option<Real>,
+    /// BEM wall time (s).
+    pub bem_wall_time: Option<Real>,
+    /// BEM memory (bytes).
+    pub bem_memory: Option<Real>,
+    /// Total wall time of the solver(s) asked for (s); for the coupled solver the sum
+    /// over the whole tank, an upper bound.
+    pub wall_time: Option<Real>,
+    /// Total memory (bytes), the same way.
+    pub memory: Option<Real>,
+    /// Threads the costs were measured with.
+    pub threads: Option<usize>,
+    /// Why an estimate is missing, e.g. "run nwt check --calibrate".
+    pub note: Option<String>,
+}
+
+/// One finding, with the physics behind it and the change that fixes it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Warning {
+    /// Stable identifier, one of [`WARNING_CODES`].
+    pub code: &'static str,
+    /// What is wrong, with the case's numbers.
+    pub message: String,
+    /// Why: the paper's figure or table, or the theory.
+    pub reason: String,
+    /// The change that would fix it, with numbers.
+    pub fix: String,
+}
+
+/// Everything `nwt check` reports on a case.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Advice {
+    /// Case name.
+    pub case: String,
+    /// The solver advised on.
+    pub solver: Solver,
+    /// Still water depth H (m).
+    pub depth: Real,
+    /// Tank length L (m).
+    pub length: Real,
+    /// Gravity g (m/s^2).
+    pub gravity: Real,
+    /// End time (s).
+    pub t_end: Real,
+    /// The characteristic wave, if the case has one.
+    pub wave: Option<WaveQuantities>,
+    /// Arrival times of a wave maker's wave train.
+    pub propagation: Option<Propagation>,
+    /// The SPH run, if the solver uses particles and the case has `[sph]`.
+    pub sph: Option<SphQuantities>,
+    /// The BEM run, if the solver uses boundary elements.
+    pub bem: Option<BemQuantities>,
+    /// Wall time and memory.
+    pub cost: CostEstimate,
+    /// The warnings, for this solver only.
+    pub warnings: Vec<Warning>,
+}
+
+impl Advice {
+    /// Whether a warning with this code was raised.
+    pub fn has(&self, code: &str) -> bool {
+        self.warnings.iter().any(|w| w.code == code)
+    }
+    /// The codes of the warnings raised.
+    pub fn codes(&self) -> Vec<&'static str> {
+        self.warnings.iter().map(|w| w.code).collect()
+    }
+}
+
+/// Derives the quantities of `case` for `solver` and the warnings that apply to it.
+/// The case should have passed [`Case::validate`]; on a case that did not, figures
+/// may be NaN (null in JSON), but nothing panics.
+pub fn advise(case: &Case, solver: Solver, costs: Option<&Costs>) -> Advice {
+    let wave = wave_quantities(case);
+    let propagation = wave
+        .as_ref()
+        .filter(|w| w.source == WaveSource::Wavemaker)
+        .map(|w| propagation(case, w));
+    let sph = if solver.uses_sph() {
+        case.sph
+            .as_ref()
+            .map(|s| sph_quantities(case, s, wave.as_ref()))
+    } else {
+        None
+    };
+    let bem = if solver.uses_bem() {
+        bem_quantities(case, wave.as_ref())
+    } else {
+        None
+    };
+    let cost = cost_estimate(solver, sph.as_ref(), bem.as_ref(), costs);
+
+    let mut warnings = Vec::new();
+    if solver.uses_sph() {
+        match (&case.sph, &sph) {
+            (Some(params), Some(q)) => {
+                sph_warnings(case, params, q, wave.as_ref(), &mut warnings);
+            }
+            _ => warnings.push(Warning {
+                code: "no-sph-parameters",
+                message: format!(
+                    "the case has no [sph] section, so the {solver} run has no resolution"
+                ),
+                reason: "the particle spacing dx = H/resolution sets every SPH figure".into(),
+                fix: format!(
+                    "add [sph] with resolution = H/dx (for example {} for lambda/dx >= 100), \
+                     or pass --resolution",
+                    wave.as_ref().map_or(40.0, |w| whole_resolution(
+                        WAVELENGTH_DX_MIN * case.depth() / w.wavelength,
+                        case.tank.length,
+                        case.depth()
+                    ))
+                ),
+            }),
+        }
+    }
+    if let (Some(w), Some(p)) = (&wave, &propagation) {
+        reflection_warning(case, w, p, &mut warnings);
+    }
+    if solver == Solver::Bem {
+        if let Some(w) = &wave {
+            breaking_warning(case, w, &mut warnings);
+        }
+    }
+
+    Advice {
+        case: case.name.clone(),
+        solver,
+        depth: case.depth(),
+        length: case.tank.length,
+        gravity: case.gravity(),
+        t_end: case.output.t_end,
+        wave,
+        propagation,
+        sph,
+        bem,
+        cost,
+        warnings,
+    }
+}
+
+fn wave_quantities(case: &Case) -> Option<WaveQuantities> {
+    let (h, g, l) = (case.depth(), case.gravity(), case.tank.length);
+    let (source, wavelength, amplitude, omega, stroke, tf) = match (&case.initial, &case.wavemaker)
+    {
+        (Some(InitialCondition::StandingWave(s)), _) => {
+            let lambda = s.wavelength.unwrap_or(l);
+            (
+                WaveSource::StandingWave,
+                lambda,
+                s.amplitude,
+                theory::omega_from_wavelength(lambda, h, g),
+                None,
+                None,
+            )
+        }
+        (None, Some(spec)) => {
+            let wm = Wavemaker::new(spec, h, g);
+            let k = theory::wavenumber(wm.omega, h, g);
+            let hw = wm.biesel_wave_height(g);
+            let tf = if wm.stroke > 0.0 {
+                hw / wm.stroke
+            } else {
+                Real::NAN
+            };
+            (
+                WaveSource::Wavemaker,
+                2.0 * PI / k,
+                0.5 * hw,
+                wm.omega,
+                Some(wm.stroke),
+                Some(tf),
+            )
+        }
+        (None, None) => return None,
+    };
+    if !(known(wavelength) && known(omega) && amplitude.is_finite() && amplitude >= 0.0) {
+        return None;
+    }
+    let k = 2.0 * PI / wavelength;
+    let kh = k * h;
+    let hw = 2.0 * amplitude;
+    let limit_coefficient = match source {
+        WaveSource::Wavemaker => MICHE_COEFFICIENT,
+        WaveSource::StandingWave => STANDING_BREAKING_COEFFICIENT,
+    };
+    let period = 2.0 * PI / omega;
+    Some(WaveQuantities {
+        source,
+        wavelength,
+        wavenumber: k,
+        omega,
+        period,
+        amplitude,
+        wave_height: hw,
+        biesel_height_over_stroke: tf,
+        kh,
+        regime: theory::regime(kh),
+        steepness: k * amplitude,
+        eps: hw / h,
+        ursell: hw * wavelength * wavelength / (h * h * h),
+        height_over_wavelength: hw / wavelength,
+        breaking_limit: limit_coefficient * kh.tanh(),
+        phase_speed: omega / k,
+        group_velocity: theory::group_velocity(k, h, g),
+        shallow_water_speed: (g * h).sqrt(),
+        orbital_velocity: omega * amplitude / kh.tanh(),
+        paddle_velocity: stroke.map(|s| 0.5 * omega * s),
+        periods_in_run: case.output.t_end / period,
+    })
+}
+
+fn propagation(case: &Case, w: &WaveQuantities) -> Propagation {
+    let l = case.tank.length;
+    let (cg, c) = (w.group_velocity, w.shallow_water_speed);
+    Propagation {
+        front_at_end_wall: l / cg,
+        forerunner_at_end_wall: l / c,
+        front_back_at_paddle: 2.0 * l / cg,
+        forerunner_back_at_paddle: 2.0 * l / c,
+        probes: case
+            .output
+            .probes
+            .iter()
+            .map(|p| ProbeArrival {
+                name: p.name.clone(),
+                x: p.x,
+                front: p.x / cg,
+                front_back: (2.0 * l - p.x) / cg,
+                forerunner_back: (2.0 * l - p.x) / c,
+            })
+            .collect(),
+    }
+}
+
+fn sph_quantities(case: &Case, s: &SphParams, wave: Option<&WaveQuantities>) -> SphQuantities {
+    let (h, g, l) = (case.depth(), case.gravity(), case.tank.length);
+    let dx = s.dx(h);
+    let smoothing_length = s.h_over_dx * dx;
+    let c0 = s.c0_factor * (g * h).sqrt();
+    let dt = case.sph_dt().unwrap_or(Real::NAN);
+    let steps = count(case.output.t_end / dt);
+    let nu = theory::sph_viscosity(s.alpha, c0, smoothing_length);
+    let particles = count((l / dx).round()) * count((h / dx).round());
+    let beta = wave.map(|w| theory::lighthill_beta(nu, w.wavenumber));
+    let beta_t = wave.zip(beta).map(|(w, b)| b * w.period);
+    let largest_speed = largest_speed(case, wave);
+    SphQuantities {
+        resolution: s.resolution,
+        dx,
+        smoothing_length,
+        wavelength_dx: wave.map(|w| w.wavelength / dx),
+        amplitude_dx: wave.map(|w| w.amplitude / dx),
+        particles,
+        c0,
+        dt,
+        steps,
+        viscosity: nu,
+        beta,
+        beta_t,
+        energy_loss_per_period: beta_t.map(|bt| 1.0 - (-bt).exp()),
+        amplitude_left_at_t_end: beta.map(|b| (-0.5 * b * case.output.t_end).exp()),
+        largest_speed,
+        c0_over_largest_speed: c0 / largest_speed,
+    }
+}
+
+/// The largest speed the SPH must resolve: the celerity bound sqrt(gH), the linear
+/// orbital velocity at the crest and the paddle's largest velocity.
+fn largest_speed(case: &Case, wave: Option<&WaveQuantities>) -> Real {
+    let c = (case.gravity() * case.depth()).sqrt();
+    wave.map_or(c, |w| {
+        c.max(w.orbital_velocity)
+            .max(w.paddle_velocity.unwrap_or(0.0))
+    })
+}
+
+/// A non-negative whole count of a positive real, rounded up; 0 for NaN or negative.
+fn count(x: Real) -> u64 {
+    if x.is_finite() && x > 0.0 {
+        x.ceil() as u64
+    } else {
+        0
+    }
+}
+
+fn bem_params(case: &Case) -> Option<(BemParams, bool)> {
+    match &case.bem {
+        Some(b) => Some((b.clone(), false)),
+        // Every field of [bem] has a serde default: an empty table gives the defaults.
+        None => toml::from_str::<BemParams>("").ok().map(|b| (b, true)),
+    }
+}
+
+fn bem_quantities(case: &Case, wave: Option<&WaveQuantities>) -> Option<BemQuantities> {
+    let (params, defaults_assumed) = bem_params(case)?;
+    let (h, l) = (case.depth(), case.tank.length);
+    let npw = params.nodes_per_wavelength;
+    // Without a wave there is no wavelength: take the depth as the length scale.
+    let spacing = wave.map_or(h, |w| w.wavelength) / npw;
+    let wall_spacing = spacing.min(h / BEM_MIN_ELEMENTS_PER_DEPTH);
+    let along = count(l / spacing) + 1;
+    let vertical = count(h / wall_spacing) + 1;
+    let dt = wave.map(|w| w.period / params.steps_per_period);
+    Some(BemQuantities {
+        nodes_per_wavelength: npw,
+        defaults_assumed,
+        spacing,
+        wall_spacing,
+        free_surface_nodes: along,
+        nodes: 2 * along + 2 * vertical,
+        dt,
+        steps: dt.map(|dt| count(case.output.t_end / dt)),
+    })
+}
+
+fn cost_estimate(
+    solver: Solver,
+    sph: Option<&SphQuantities>,
+    bem: Option<&BemQuantities>,
+    costs: Option<&Costs>,
+) -> CostEstimate {
+    let unknown = Costs::unknown();
+    let c = costs.unwrap_or(&unknown);
+    let sph_wall_time = sph
+        .filter(|_| c.sph_time_known())
+        .map(|q| q.particles as Real * q.steps as Real * c.us_per_particle_step * 1e-6);
+    let sph_memory = sph
+        .filter(|_| known(c.bytes_per_particle))
+        .map(|q| q.particles as Real * c.bytes_per_particle);
+    let bem_wall_time = bem
+        .filter(|_| c.bem_time_known())
+        .and_then(|q| q.steps.map(|s| s as Real * c.bem_step_us(q.nodes as Real) * 1e-6));
+    let bem_memory = bem
+        .filter(|_| known(c.bytes_per_bem_node2))
+        .map(|q| (q.nodes as Real).powi(2) * c.bytes_per_bem_node2);
+    let total = |a: Option<Real>, b: Option<Real>| match solver {
+        Solver::Sph => a,
+        Solver::Bem => b,
+        Solver::Coupled => a.zip(b).map(|(a, b)| a + b),
+    };
+    let wall_time = total(sph_wall_time, bem_wall_time);
+    let memory = total(sph_memory, bem_memory);
+    let note = if wall_time.is_none() || memory.is_none() {
+        let missing = if solver.uses_sph() && sph.is_none() {
+            "no SPH resolution in the case; "
+        } else {
+            ""
+        };
+        Some(format!(
+            "{missing}no measured costs for the {solver} solver: run nwt check --calibrate"
+        ))
+    } else {
+        None
+    };
+    CostEstimate {
+        sph_wall_time,
+        sph_memory,
+        bem_wall_time,
+        bem_memory,
+        wall_time,
+        memory,
+        threads: costs.map(|c| c.threads).filter(|&t| t > 0),
+        note,
+    }
+}
+
+/// The smallest whole H/dx at or above `target` for which the tank length is a whole
+/// number of particle spacings (as the case validation requires), searching up to 20%
+/// above the target; the target rounded up if none is found.
+fn whole_resolution(target: Real, length: Real, depth: Real) -> Real {
+    if !known(target) {
+        return target;
+    }
+    let start = target.ceil();
+    let mut r = start;
+    while r <= (1.2 * start).max(start + 10.0) {
+        let n = length * r / depth;
+        if (n - n.round()).abs() <= 1e-6 * n.max(1.0) {
+            return r;
+        }
+        r += 1.0;
+    }
+    start
+}
+
+/// How the cost of an SPH run grows when H/dx goes from `from` to `to`: particles as
+/// the square, steps as the ratio, so the wall time as the cube.
+fn cost_growth(from: Real, to: Real) -> String {
+    let f = to / from;
+    format!(
+        "particles x{}, steps x{}, wall time x{}",
+        num(f * f),
+        num(f),
+        num(f * f * f)
+    )
+}
+
+fn sph_warnings(
+    case: &Case,
+    s: &SphParams,
+    q: &SphQuantities,
+    wave: Option<&WaveQuantities>,
+    out: &mut Vec<Warning>,
+) {
+    let (h, l) = (case.depth(), case.tank.length);
+    let res = s.resolution;
+    if let Some(w) = wave.filter(|w| w.amplitude > 0.0) {
+        let a_dx = w.amplitude / q.dx;
+        if a_dx < AMPLITUDE_DX_MIN {
+            let target = whole_resolution(AMPLITUDE_DX_TARGET * h / w.amplitude, l, h);
+            let amplitude_fix = match (w.source, w.biesel_height_over_stroke) {
+                (WaveSource::Wavemaker, Some(tf)) if known(tf) => format!(
+                    "or, if a steeper wave is what you want, a stroke of {} m (A = {} dx by Biesel)",
+                    num(2.0 * AMPLITUDE_DX_TARGET * q.dx / tf),
+                    num(AMPLITUDE_DX_TARGET)
+                ),
+                _ => format!(
+                    "or an amplitude of {} m",
+                    num(AMPLITUDE_DX_TARGET * q.dx)
+                ),
+            };
+            out.push(Warning {
+                code: "over-damping",
+                message: format!(
+                    "A/dx = {} is below {}: the SPH will damp this wave much faster than \
+                     the numerical viscosity explains",
+                    num(a_dx),
+                    num(AMPLITUDE_DX_MIN)
+                ),
+                reason: "the paper, Section 3.1 and Fig. 2: standing waves with A/dx = 0.5 and 1 \
+                         decay much faster than Lighthill's eq. (9), which is followed for A/dx > 2; \
+                         Fig. 4: case DW_07 (A/dx = 0.75) is visibly over-damped against the BEM"
+                    .into(),
+                fix: format!(
+                    "sph.resolution = {} (H/dx, giving A/dx = {}; {}), {}",
+                    num(target),
+                    num(w.amplitude * target / h),
+                    cost_growth(res, target),
+                    amplitude_fix
+                ),
+            });
+        }
+    }
+    if let Some(w) = wave {
+        let l_dx = w.wavelength / q.dx;
+        if l_dx < WAVELENGTH_DX_MIN {
+            let target = whole_resolution(WAVELENGTH_DX_MIN * h / w.wavelength, l, h);
+            out.push(Warning {
+                code: "coarse-wavelength",
+                message: format!(
+                    "lambda/dx = {} is below {}: the wave is resolved by too few particles \
+                     to propagate accurately",
+                    num(l_dx),
+                    num(WAVELENGTH_DX_MIN)
+                ),
+                reason: "the paper, Section 3.2: lambda/dx > 100 is chosen for an accurate \
+                         enough representation of the wave propagation (Tables 1-3: 150 to 1200)"
+                    .into(),
+                fix: format!(
+                    "sph.resolution = {} (H/dx, giving lambda/dx = {}; {})",
+                    num(target),
+                    num(w.wavelength * target / h),
+                    cost_growth(res, target)
+                ),
+            });
+        }
+    }
+    if let (Some(bt), Some(w)) = (q.beta_t, wave) {
+        if bt > BETA_T_MAX {
+            // beta T is proportional to alpha h = alpha (h/dx) H / resolution.
+            let alpha_needed = s.alpha * BETA_T_MAX / bt;
+            let fix = if alpha_needed >= ALPHA_MIN {
+                let target = whole_resolution(res * bt / BETA_T_MAX, l, h);
+                format!(
+                    "sph.alpha = {} (the paper's range is 0.01 to 0.05), or keep alpha and set \
+                     sph.resolution = {} ({})",
+                    num(alpha_needed),
+                    num(target),
+                    cost_growth(res, target)
+                )
+            } else {
+                let alpha = ALPHA_MIN.min(s.alpha);
+                let target = whole_resolution(res * bt * alpha / s.alpha / BETA_T_MAX, l, h);
+                let lead = if s.alpha > ALPHA_MIN {
+                    format!(
+                        "sph.alpha = {} (the paper's lowest) and sph.resolution = {}",
+                        num(ALPHA_MIN),
+                        num(target)
+                    )
+                } else {
+                    format!("sph.resolution = {}", num(target))
+                };
+                format!("{lead} ({})", cost_growth(res, target))
+            };
+            out.push(Warning {
+                code: "viscous-damping",
+                message: format!(
+                    "beta*T = {} is above {}: the numerical viscosity takes {}% of the wave's \
+                     kinetic energy every period, {}% of its amplitude by t_end ({} periods)",
+                    num(bt),
+                    num(BETA_T_MAX),
+                    num(100.0 * (1.0 - (-bt).exp())),
+                    num(100.0 * (1.0 - q.amplitude_left_at_t_end.unwrap_or(Real::NAN))),
+                    num(w.periods_in_run)
+                ),
+                reason: format!(
+                    "Lighthill's eq. (9): E_kin decays as exp(-beta t), beta = 4 nu k^2, with the \
+                     numerical viscosity nu = alpha c0 h/8 of eq. (6) (here {} m^2/s); the paper's \
+                     Tables 1-3 give beta*T, and its cases with beta*T = 4.4e-2 (DW_07-09) show \
+                     the damping plainly (Fig. 6)",
+                    num(q.viscosity)
+                ),
+                fix,
+            });
+        }
+    }
+    let ratio = q.c0_over_largest_speed;
+    if ratio < C0_SPEED_RATIO_MIN * (1.0 - 1e-9) {
+        let c_ref = (case.gravity() * h).sqrt();
+        let factor = (C0_SPEED_RATIO_MIN * q.largest_speed / c_ref * 10.0).ceil() / 10.0;
+        out.push(Warning {
+            code: "low-sound-speed",
+            message: format!(
+                "c0 = {} m/s is only {} times the largest expected speed {} m/s",
+                num(q.c0),
+                num(ratio),
+                num(q.largest_speed)
+            ),
+            reason: format!(
+                "weak compressibility: the density varies by about (u/c0)^2, kept near 1% with \
+                 c0 >= 10 u_max; the paper takes c0 = 10 sqrt(gH) because sqrt(gH) bounds the \
+                 celerity of linear waves; here sqrt(gH) = {} m/s, the crest's orbital velocity \
+                 omega A/tanh(kH) = {} m/s{}",
+                num(c_ref),
+                num(wave.map_or(0.0, |w| w.orbital_velocity)),
+                wave.and_then(|w| w.paddle_velocity)
+                    .map_or(String::new(), |v| format!(
+                        ", the paddle's omega S/2 = {} m/s",
+                        num(v)
+                    ))
+            ),
+            fix: format!(
+                "sph.c0_factor = {} (c0 = {} m/s; the time step shrinks by x{}, the steps grow by x{})",
+                num(factor),
+                num(factor * c_ref),
+                num(s.c0_factor / factor),
+                num(factor / s.c0_factor)
+            ),
+        });
+    }
+}
+
+fn reflection_warning(case: &Case, w: &WaveQuantities, p: &Propagation, out: &mut Vec<Warning>) {
+    let t_end = case.output.t_end;
+    let l = case.tank.length;
+    let mut hit: Vec<String> = p
+        .probes
+        .iter()
+        .filter(|a| a.front_back < t_end)
+        .map(|a| format!("probe {} (x = {} m) at t = {} s", a.name, num(a.x), num(a.front_back)))
+        .collect();
+    if p.front_back_at_paddle < t_end {
+        hit.push(format!(
+            "the paddle at t = {} s",
+            num(p.front_back_at_paddle)
+        ));
+    }
+    if hit.is_empty() {
+        return;
+    }
+    let cg = w.group_velocity;
+    let x_far = p.probes.iter().map(|a| a.x).fold(0.0, Real::max);
+    // (2L - x)/c_g >= t_end at every probe and at the paddle.
+    let needed = 0.5 * (cg * t_end + x_far);
+    let step = case
+        .sph
+        .as_ref()
+        .map(|s| s.dx(case.depth()))
+        .filter(|&dx| {
+            let n = 0.1 * case.depth() / dx;
+            (n - n.round()).abs() > 1e-6
+        })
+        .unwrap_or(0.1 * case.depth());
+    let new_length = (needed / step).ceil() * step;
+    let particles = case.sph.as_ref().map_or(String::new(), |s| {
+        let dx = s.dx(case.depth());
+        format!(
+            "; the SPH then has {} fluid particles instead of {}",
+            count((new_length / dx).round()) * count((case.depth() / dx).round()),
+            count((l / dx).round()) * count((case.depth() / dx).round())
+        )
+    });
+    let t_ok = p
+        .probes
+        .iter()
+        .map(|a| a.front_back)
+        .fold(p.front_back_at_paddle, Real::min);
+    out.push(Warning {
+        code: "end-wall-reflection",
+        message: format!(
+            "the wave front reflected by the end wall reaches {} before t_end = {} s",
+            hit.join(", "),
+            num(t_end)
+        ),
+        reason: format!(
+            "the front of a regular wave train travels at the linear group velocity \
+             c_g = {} m/s (it reaches the end wall at t = {} s, counted from t = 0); \
+             after it, the records mix incident and reflected waves; the fastest forerunner, \
+             at sqrt(gH) = {} m/s, is back at the paddle at t = {} s",
+            num(cg),
+            num(p.front_at_end_wall),
+            num(w.shallow_water_speed),
+            num(p.forerunner_back_at_paddle)
+        ),
+        fix: format!(
+            "tank.length = {} m (2L - x_probe >= c_g t_end at every probe and at the paddle){particles}; \
+             or output.t_end <= {} s; or an absorbing beach at the far end (DESIGN section 5; \
+             not yet in the case schema)",
+            num(new_length),
+            num(t_ok)
+        ),
+    });
+}
+
+fn breaking_warning(case: &Case, w: &WaveQuantities, out: &mut Vec<Warning>) {
+    if !(w.height_over_wavelength > w.breaking_limit) {
+        return;
+    }
+    let (what, coefficient) = match w.source {
+        WaveSource::Wavemaker => ("Miche's limit", MICHE_COEFFICIENT),
+        WaveSource::StandingWave => (
+            "the standing-wave limit (Penney & Price 0.218 in deep water, times tanh kH)",
+            STANDING_BREAKING_COEFFICIENT,
+        ),
+    };
+    let hw_max = 0.9 * w.breaking_limit * w.wavelength;
+    let smaller = match (w.source, w.biesel_height_over_stroke, &case.wavemaker) {
+        (WaveSource::Wavemaker, Some(tf), Some(_)) if known(tf) => format!(
+            "a stroke of at most {} m (H_w = {} m, 90% of the limit)",
+            num(hw_max / tf),
+            num(hw_max)
+        ),
+        _ => format!(
+            "an amplitude of at most {} m (90% of the limit)",
+            num(0.5 * hw_max)
+        ),
+    };
+    out.push(Warning {
+        code: "breaking-bem",
+        message: format!(
+            "H_w/lambda = {} is above {} {} = {} tanh(kH): the wave is expected to break, \
+             and the BEM will stop at the overturning crest",
+            num(w.height_over_wavelength),
+            what,
+            num(w.breaking_limit),
+            num(coefficient)
+        ),
+        reason: "potential flow with a single-valued boundary cannot go past an overturning \
+                 crest (DESIGN section 5: the BEM detects it and stops); Miche (1944): a \
+                 progressive wave breaks when H/lambda > 0.142 tanh(kH)"
+            .into(),
+        fix: format!(
+            "run with --solver coupled (BEM far field, SPH where it breaks) or --solver sph; \
+             or, for a wave that does not break, {smaller}"
+        ),
+    });
+}
+
+/// A number with four significant digits, in plain or exponent form.
+fn num(x: Real) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let mag = x.abs().log10().floor();
+    if (-3.0..6.0).contains(&mag) {
+        let decimals = (3.0 - mag).max(0.0) as usize;
+        let s = format!("{x:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            s
+        }
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+/// A duration in seconds and in the paper's units t sqrt(g/H).
+fn time(t: Real, advice: &Advice) -> String {
+    let scale = (advice.gravity / advice.depth).sqrt();
+    format!("{} s ({} sqrt(H/g))", num(t), num(t * scale))
+}
+
+fn bytes(b: Real) -> String {
+    const UNITS: [&str; 5] = ["B", "kB", "MB", "GB", "TB"];
+    let mut v = b;
+    let mut i = 0;
+    while v >= 1000.0 && i + 1 < UNITS.len() {
+        v /= 1000.0;
+        i += 1;
+    }
+    format!("{} {}", num(v), UNITS[i])
+}
+
+fn duration(s: Real) -> String {
+    if s < 120.0 {
+        format!("{} s", num(s))
+    } else if s < 7200.0 {
+        format!("{} min", num(s / 60.0))
+    } else if s < 3.0 * 86400.0 {
+        format!("{} h", num(s / 3600.0))
+    } else {
+        format!("{} days", num(s / 86400.0))
+    }
+}
+
+/// The advice for humans: a short aligned table of the derived quantities, then the
+/// warnings, each with its reason and fix on their own lines.
+pub fn render_table(advice: &Advice) -> String {
+    let mut rows: Vec<(String, String)> = Vec::new();
+    let mut row = |k: &str, v: String| rows.push((k.to_owned(), v));
+    let h = advice.depth;
+    row(
+        "case",
+        format!(
+            "{} (solver: {})",
+            if advice.case.is_empty() {
+                "(unnamed)"
+            } else {
+                &advice.case
+            },
+            advice.solver
+        ),
+    );
+    row(
+        "depth H, length L",
+        format!("{} m, {} m (L/H = {})", num(h), num(advice.length), num(advice.length / h)),
+    );
+    let periods = advice
+        .wave
+        .as_ref()
+        .map_or(String::new(), |w| format!(", {} T", num(w.periods_in_run)));
+    row("t_end", format!("{}{periods}", time(advice.t_end, advice)));
+    if let Some(w) = &advice.wave {
+        row(
+            "wave",
+            match (w.source, w.biesel_height_over_stroke) {
+                (WaveSource::Wavemaker, Some(tf)) => {
+                    format!("wave maker, height by Biesel: H_w/S = {}", num(tf))
+                }
+                _ => "initial standing wave".into(),
+            },
+        );
+        row(
+            "wavelength, period",
+            format!(
+                "lambda = {} m (lambda/H = {}), T = {}",
+                num(w.wavelength),
+                num(w.wavelength / h),
+                time(w.period, advice)
+            ),
+        );
+        row(
+            "amplitude A",
+            format!("{} m (eps = 2A/H = {})", num(w.amplitude), num(w.eps)),
+        );
+        let regime = match w.regime {
+            Regime::Deep => "deep water, mu > 3",
+            Regime::Intermediate => "intermediate water, 0.3 < mu <= 3",
+            Regime::Shallow => "shallow water, mu <= 0.3",
+        };
+        row("kH (mu)", format!("{} ({regime})", num(w.kh)));
+        row("steepness kA", num(w.steepness));
+        row(
+            "H_w/lambda",
+            format!(
+                "{} ({}% of the breaking limit {})",
+                num(w.height_over_wavelength),
+                num(100.0 * w.height_over_wavelength / w.breaking_limit),
+                num(w.breaking_limit)
+            ),
+        );
+        row(
+            "Ursell H_w lambda^2/H^3",
+            format!(
+                "{}{}",
+                num(w.ursell),
+                if w.ursell > 26.0 {
+                    " (> 26: nonlinear shallow wave, linear theory only a guide)"
+                } else {
+                    ""
+                }
+            ),
+        );
+        row(
+            "c, c_g, sqrt(gH)",
+            format!(
+                "{}, {}, {} m/s",
+                num(w.phase_speed),
+                num(w.group_velocity),
+                num(w.shallow_water_speed)
+            ),
+        );
+    } else {
+        row("wave", "none (still water)".into());
+    }
+    if let Some(s) = &advice.sph {
+        row(
+            "SPH H/dx",
+            format!("{} (dx = {} m, h = {} m)", num(s.resolution), num(s.dx), num(s.smoothing_length)),
+        );
+        if let (Some(l), Some(a)) = (s.wavelength_dx, s.amplitude_dx) {
+            row("SPH lambda/dx, A/dx", format!("{}, {}", num(l), num(a)));
+        }
+        row("SPH particles", format!("{} (fluid)", s.particles));
+        row(
+            "SPH c0, dt, steps",
+            format!(
+                "{} m/s (x{} largest speed), {} s, {}",
+                num(s.c0),
+                num(s.c0_over_largest_speed),
+                num(s.dt),
+                s.steps
+            ),
+        );
+        row(
+            "SPH nu (eq. 6)",
+            format!("{} m^2/s", num(s.viscosity)),
+        );
+        if let (Some(b), Some(bt), Some(loss), Some(left)) = (
+            s.beta,
+            s.beta_t,
+            s.energy_loss_per_period,
+            s.amplitude_left_at_t_end,
+        ) {
+            row(
+                "SPH beta, beta*T (eq. 9)",
+                format!(
+                    "{} 1/s, {} ({}% energy per period, {}% amplitude left at t_end)",
+                    num(b),
+                    num(bt),
+                    num(100.0 * loss),
+                    num(100.0 * left)
+                ),
+            );
+        }
+    }
+    if let Some(b) = &advice.bem {
+        row(
+            "BEM nodes",
+            format!(
+                "{} ({} on the free surface, {} per wavelength{}; ds = {} m, walls {} m)",
+                b.nodes,
+                b.free_surface_nodes,
+                num(b.nodes_per_wavelength),
+                if b.defaults_assumed { ", default" } else { "" },
+                num(b.spacing),
+                num(b.wall_spacing)
+            ),
+        );
+        if let (Some(dt), Some(steps)) = (b.dt, b.steps) {
+            row("BEM dt, steps", format!("{} s, {steps}", num(dt)));
+        }
+    }
+    if let Some(p) = &advice.propagation {
+        row(
+            "front (c_g) at end wall",
+            format!("{}; back at paddle {}", time(p.front_at_end_wall, advice), time(p.front_back_at_paddle, advice)),
+        );
+        row(
+            "forerunner (sqrt gH)",
+            format!(
+                "at end wall {}; back at paddle {}",
+                time(p.forerunner_at_end_wall, advice),
+                time(p.forerunner_back_at_paddle, advice)
+            ),
+        );
+        for a in &p.probes {
+            row(
+                &format!("probe {} (x = {} m)", a.name, num(a.x)),
+                format!(
+                    "front {}; reflected front {}",
+                    time(a.front, advice),
+                    time(a.front_back, advice)
+                ),
+            );
+        }
+    }
+    let c = &advice.cost;
+    match (c.wall_time, c.memory) {
+        (Some(t), Some(m)) => {
+            let threads = c.threads.map_or(String::new(), |t| format!(" with {t} threads"));
+            row("estimated wall time", format!("{}{threads}", duration(t)));
+            row("estimated memory", bytes(m));
+        }
+        _ => row(
+            "estimated wall time",
+            format!(
+                "unknown ({})",
+                c.note.as_deref().unwrap_or("run nwt check --calibrate")
+            ),
+        ),
+    }
+    let width = rows.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
+    let mut out = String::new();
+    for (k, v) in &rows {
+        out.push_str(&format!("{k:<width$}  {v}\n"));
+    }
+    out.push('\n');
+    if advice.warnings.is_empty() {
+        out.push_str("no warnings\n");
+    }
+    for w in &advice.warnings {
+        out.push_str(&format!("warning[{}]: {}\n", w.code, w.message));
+        out.push_str(&format!("    why: {}\n", w.reason));
+        out.push_str(&format!("    fix: {}\n", w.fix));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn number_format() {
+        assert_eq!(num(150.0), "150");
+        assert_eq!(num(0.0175), "0.0175");
+        assert_eq!(num(2.2426), "2.243");
+        assert_eq!(num(1.8e-5), "1.800e-5");
+        assert_eq!(num(Real::NAN), "NaN");
+    }
+
+    #[test]
+    fn whole_resolution_keeps_length_a_whole_number_of_dx() {
+        // L = 23.9 H: H/dx must be a multiple of 10.
+        assert_eq!(whole_resolution(400.0, 23.9, 1.0), 400.0);
+        assert_eq!(whole_resolution(401.0, 23.9, 1.0), 410.0);
+        assert_eq!(whole_resolution(55.5, 2.0, 1.0), 56.0);
+    }
+
+    #[test]
+    fn bem_step_model_fit_recovers_coefficients() {
+        let (a, b) = (0.3, 2e-3);
+        let samples: Vec<(Real, Real)> = [200.0, 400.0, 800.0]
+            .iter()
+            .map(|&n| (n, a * n * n + b * n * n * n))
+            .collect();
+        let (fa, fb) = Costs::fit_bem_step(&samples).expect("fit");
+        assert!((fa - a).abs() < 1e-9 * a && (fb - b).abs() < 1e-9 * b, "{fa} {fb}");
+        assert!(Costs::fit_bem_step(&[(100.0, 1.0)]).is_none());
+        assert!(Costs::fit_bem_step(&[(100.0, 1.0), (100.0, 2.0)]).is_none());
+        assert!(Costs::fit_bem_step(&[]).is_none());
+    }
+
+    #[test]
+    fn solver_names_round_trip() {
+        for s in [Solver::Sph, Solver::Bem, Solver::Coupled] {
+            assert_eq!(s.name().parse::<Solver>(), Ok(s));
+        }
+        assert!("lbm".parse::<Solver>().is_err());
+    }
+}
