@@ -33,11 +33,14 @@ use crate::math::{Real, PI};
 use crate::theory::{self, Regime};
 use crate::wavemaker::Wavemaker;
 
-/// Below this A/dx the SPH over-damps the wave (the paper's Fig. 2: A/dx = 0.5 and 1
-/// decay much faster than eq. (9); Fig. 4: DW_07 at A/dx = 0.75).
-pub const AMPLITUDE_DX_MIN: Real = 1.0;
-/// The A/dx suggested as a fix: the paper finds agreement with eq. (9) for A/dx > 2.
-pub const AMPLITUDE_DX_TARGET: Real = 2.0;
+/// At or below this A/dx the SPH over-damps the wave: the paper's Fig. 2 (standing
+/// waves with A/dx = 0.5 and 1 decay much faster than eq. (9)) and Fig. 4 (DW_07).
+pub const AMPLITUDE_DX_OVERDAMPED: Real = 1.0;
+/// Below this A/dx the `over-damping` warning is raised, and the fix aims at it: the
+/// paper finds agreement with eq. (9) for A/dx > 2 and over-damping at A/dx = 1, and
+/// says nothing in between. The margin also covers the uncertainty of A: Biesel puts
+/// the paper's over-damped DW_07 at A/dx = 1.04 (the table's rounded eps = 0.01 at 0.75).
+pub const AMPLITUDE_DX_MIN: Real = 2.0;
 /// Particles per wavelength needed for accurate propagation (the paper, Section 3.2).
 pub const WAVELENGTH_DX_MIN: Real = 100.0;
 /// Largest acceptable beta*T: the kinetic energy then loses at most
@@ -53,6 +56,10 @@ pub const MICHE_COEFFICIENT: Real = 0.142;
 /// Limit of a standing wave in deep water (Penney & Price 1952): H_w/lambda <= 0.218;
 /// multiplied here by tanh(kH) as Miche's is, a rough guide in finite depth.
 pub const STANDING_BREAKING_COEFFICIENT: Real = 0.218;
+/// The BEM breaking warning is raised above this fraction of the breaking limit: the
+/// front of a wave train is steeper than the steady wave, and the paper's DW_04
+/// (Biesel: 97% of Miche's limit) breaks at its leading crest (Section 3.2).
+pub const BREAKING_FRACTION: Real = 0.9;
 /// Fewest BEM elements assumed on each vertical wall of the node estimate.
 pub const BEM_MIN_ELEMENTS_PER_DEPTH: Real = 10.0;
 
@@ -202,7 +209,7 @@ impl Costs {
             r2 += w * x2 * t;
         }
         let det = s11 * s22 - s12 * s12;
-        if !(det > 1e-12 * s11 * s22) {
+        if det.is_nan() || det <= 1e-12 * s11 * s22 {
             return None;
         }
         let a = (r1 * s22 - r2 * s12) / det;
@@ -708,9 +715,10 @@ fn cost_estimate(
     let sph_memory = sph
         .filter(|_| known(c.bytes_per_particle))
         .map(|q| q.particles as Real * c.bytes_per_particle);
-    let bem_wall_time = bem
-        .filter(|_| c.bem_time_known())
-        .and_then(|q| q.steps.map(|s| s as Real * c.bem_step_us(q.nodes as Real) * 1e-6));
+    let bem_wall_time = bem.filter(|_| c.bem_time_known()).and_then(|q| {
+        q.steps
+            .map(|s| s as Real * c.bem_step_us(q.nodes as Real) * 1e-6)
+    });
     let bem_memory = bem
         .filter(|_| known(c.bytes_per_bem_node2))
         .map(|q| (q.nodes as Real).powi(2) * c.bytes_per_bem_node2);
@@ -788,29 +796,37 @@ fn sph_warnings(
     if let Some(w) = wave.filter(|w| w.amplitude > 0.0) {
         let a_dx = w.amplitude / q.dx;
         if a_dx < AMPLITUDE_DX_MIN {
-            let target = whole_resolution(AMPLITUDE_DX_TARGET * h / w.amplitude, l, h);
+            let target = whole_resolution(AMPLITUDE_DX_MIN * h / w.amplitude, l, h);
             let amplitude_fix = match (w.source, w.biesel_height_over_stroke) {
                 (WaveSource::Wavemaker, Some(tf)) if known(tf) => format!(
                     "or, if a steeper wave is what you want, a stroke of {} m (A = {} dx by Biesel)",
-                    num(2.0 * AMPLITUDE_DX_TARGET * q.dx / tf),
-                    num(AMPLITUDE_DX_TARGET)
+                    num(2.0 * AMPLITUDE_DX_MIN * q.dx / tf),
+                    num(AMPLITUDE_DX_MIN)
                 ),
-                _ => format!(
-                    "or an amplitude of {} m",
-                    num(AMPLITUDE_DX_TARGET * q.dx)
-                ),
+                _ => format!("or an amplitude of {} m", num(AMPLITUDE_DX_MIN * q.dx)),
+            };
+            let how = if a_dx <= AMPLITUDE_DX_OVERDAMPED * 1.1 {
+                "over-damping is expected: the SPH will damp this wave much faster than its \
+                 numerical viscosity explains"
+            } else {
+                "between the over-damped A/dx <= 1 and the A/dx > 2 where the paper finds \
+                 agreement: some over-damping is likely"
             };
             out.push(Warning {
                 code: "over-damping",
                 message: format!(
-                    "A/dx = {} is below {}: the SPH will damp this wave much faster than \
-                     the numerical viscosity explains",
+                    "A/dx = {} ({}) is below {}; {how}",
                     num(a_dx),
+                    match w.source {
+                        WaveSource::Wavemaker => "A from Biesel's transfer function",
+                        WaveSource::StandingWave => "A of the standing wave",
+                    },
                     num(AMPLITUDE_DX_MIN)
                 ),
                 reason: "the paper, Section 3.1 and Fig. 2: standing waves with A/dx = 0.5 and 1 \
                          decay much faster than Lighthill's eq. (9), which is followed for A/dx > 2; \
-                         Fig. 4: case DW_07 (A/dx = 0.75) is visibly over-damped against the BEM"
+                         Fig. 4: case DW_07 (A/dx = 0.75 by the table, 1.04 by Biesel) is visibly \
+                         over-damped against the BEM"
                     .into(),
                 fix: format!(
                     "sph.resolution = {} (H/dx, giving A/dx = {}; {}), {}",
@@ -938,7 +954,14 @@ fn reflection_warning(case: &Case, w: &WaveQuantities, p: &Propagation, out: &mu
         .probes
         .iter()
         .filter(|a| a.front_back < t_end)
-        .map(|a| format!("probe {} (x = {} m) at t = {} s", a.name, num(a.x), num(a.front_back)))
+        .map(|a| {
+            format!(
+                "probe {} (x = {} m) at t = {} s",
+                a.name,
+                num(a.x),
+                num(a.front_back)
+            )
+        })
         .collect();
     if p.front_back_at_paddle < t_end {
         hit.push(format!(
@@ -1004,7 +1027,8 @@ fn reflection_warning(case: &Case, w: &WaveQuantities, p: &Propagation, out: &mu
 }
 
 fn breaking_warning(case: &Case, w: &WaveQuantities, out: &mut Vec<Warning>) {
-    if !(w.height_over_wavelength > w.breaking_limit) {
+    let fraction = w.height_over_wavelength / w.breaking_limit;
+    if fraction.is_nan() || fraction <= BREAKING_FRACTION {
         return;
     }
     let (what, coefficient) = match w.source {
@@ -1014,31 +1038,38 @@ fn breaking_warning(case: &Case, w: &WaveQuantities, out: &mut Vec<Warning>) {
             STANDING_BREAKING_COEFFICIENT,
         ),
     };
-    let hw_max = 0.9 * w.breaking_limit * w.wavelength;
+    let hw_max = 0.8 * w.breaking_limit * w.wavelength;
     let smaller = match (w.source, w.biesel_height_over_stroke, &case.wavemaker) {
         (WaveSource::Wavemaker, Some(tf), Some(_)) if known(tf) => format!(
-            "a stroke of at most {} m (H_w = {} m, 90% of the limit)",
+            "a stroke of at most {} m (H_w = {} m, 80% of the limit)",
             num(hw_max / tf),
             num(hw_max)
         ),
         _ => format!(
-            "an amplitude of at most {} m (90% of the limit)",
+            "an amplitude of at most {} m (80% of the limit)",
             num(0.5 * hw_max)
         ),
     };
     out.push(Warning {
         code: "breaking-bem",
         message: format!(
-            "H_w/lambda = {} is above {} {} = {} tanh(kH): the wave is expected to break, \
-             and the BEM will stop at the overturning crest",
+            "H_w/lambda = {} is {}% of {what} {} = {} tanh(kH): {}, and the BEM will stop \
+             at the overturning crest",
             num(w.height_over_wavelength),
-            what,
+            num(100.0 * fraction),
             num(w.breaking_limit),
-            num(coefficient)
+            num(coefficient),
+            if fraction > 1.0 {
+                "the wave is expected to break"
+            } else {
+                "the steeper front of the wave train may break (the paper's DW_04, at 97%, \
+                 breaks at its leading crest)"
+            }
         ),
         reason: "potential flow with a single-valued boundary cannot go past an overturning \
                  crest (DESIGN section 5: the BEM detects it and stops); Miche (1944): a \
-                 progressive wave breaks when H/lambda > 0.142 tanh(kH)"
+                 progressive wave breaks when H/lambda > 0.142 tanh(kH); the warning starts at \
+                 90% of the limit"
             .into(),
         fix: format!(
             "run with --solver coupled (BEM far field, SPH where it breaks) or --solver sph; \
@@ -1118,7 +1149,12 @@ pub fn render_table(advice: &Advice) -> String {
     );
     row(
         "depth H, length L",
-        format!("{} m, {} m (L/H = {})", num(h), num(advice.length), num(advice.length / h)),
+        format!(
+            "{} m, {} m (L/H = {})",
+            num(h),
+            num(advice.length),
+            num(advice.length / h)
+        ),
     );
     let periods = advice
         .wave
@@ -1191,7 +1227,12 @@ pub fn render_table(advice: &Advice) -> String {
     if let Some(s) = &advice.sph {
         row(
             "SPH H/dx",
-            format!("{} (dx = {} m, h = {} m)", num(s.resolution), num(s.dx), num(s.smoothing_length)),
+            format!(
+                "{} (dx = {} m, h = {} m)",
+                num(s.resolution),
+                num(s.dx),
+                num(s.smoothing_length)
+            ),
         );
         if let (Some(l), Some(a)) = (s.wavelength_dx, s.amplitude_dx) {
             row("SPH lambda/dx, A/dx", format!("{}, {}", num(l), num(a)));
@@ -1207,10 +1248,7 @@ pub fn render_table(advice: &Advice) -> String {
                 s.steps
             ),
         );
-        row(
-            "SPH nu (eq. 6)",
-            format!("{} m^2/s", num(s.viscosity)),
-        );
+        row("SPH nu (eq. 6)", format!("{} m^2/s", num(s.viscosity)));
         if let (Some(b), Some(bt), Some(loss), Some(left)) = (
             s.beta,
             s.beta_t,
@@ -1249,7 +1287,11 @@ pub fn render_table(advice: &Advice) -> String {
     if let Some(p) = &advice.propagation {
         row(
             "front (c_g) at end wall",
-            format!("{}; back at paddle {}", time(p.front_at_end_wall, advice), time(p.front_back_at_paddle, advice)),
+            format!(
+                "{}; back at paddle {}",
+                time(p.front_at_end_wall, advice),
+                time(p.front_back_at_paddle, advice)
+            ),
         );
         row(
             "forerunner (sqrt gH)",
@@ -1273,7 +1315,9 @@ pub fn render_table(advice: &Advice) -> String {
     let c = &advice.cost;
     match (c.wall_time, c.memory) {
         (Some(t), Some(m)) => {
-            let threads = c.threads.map_or(String::new(), |t| format!(" with {t} threads"));
+            let threads = c
+                .threads
+                .map_or(String::new(), |t| format!(" with {t} threads"));
             row("estimated wall time", format!("{}{threads}", duration(t)));
             row("estimated memory", bytes(m));
         }
@@ -1331,7 +1375,10 @@ mod tests {
             .map(|&n| (n, a * n * n + b * n * n * n))
             .collect();
         let (fa, fb) = Costs::fit_bem_step(&samples).expect("fit");
-        assert!((fa - a).abs() < 1e-9 * a && (fb - b).abs() < 1e-9 * b, "{fa} {fb}");
+        assert!(
+            (fa - a).abs() < 1e-9 * a && (fb - b).abs() < 1e-9 * b,
+            "{fa} {fb}"
+        );
         assert!(Costs::fit_bem_step(&[(100.0, 1.0)]).is_none());
         assert!(Costs::fit_bem_step(&[(100.0, 1.0), (100.0, 2.0)]).is_none());
         assert!(Costs::fit_bem_step(&[]).is_none());
