@@ -761,15 +761,34 @@ fn whole_resolution(target: Real, length: Real, depth: Real) -> Real {
         return target;
     }
     let start = target.ceil();
-    let mut r = start;
-    while r <= (1.2 * start).max(start + 10.0) {
-        let n = length * r / depth;
-        if (n - n.round()).abs() <= 1e-6 * n.max(1.0) {
-            return r;
+    let tries = (0.2 * start).clamp(10.0, 1000.0) as u32;
+    (0..=tries)
+        .map(|i| start + Real::from(i))
+        .find(|&r| {
+            let n = length * r / depth;
+            (n - n.round()).abs() <= 1e-6 * n.max(1.0)
+        })
+        .unwrap_or(start)
+}
+
+/// The shortest tank length at or above `needed` (m) that is a whole number of
+/// particle spacings `dx` (if given), on the roundest grid of H/10, H/100, H/1000 that
+/// allows it; written in full precision if only a multiple of dx will do.
+fn whole_length(needed: Real, depth: Real, dx: Option<Real>) -> (Real, String) {
+    for unit in [0.1 * depth, 0.01 * depth, 0.001 * depth] {
+        let fits = dx.is_none_or(|dx| {
+            let n = unit / dx;
+            (n - n.round()).abs() <= 1e-9 * n.max(1.0)
+        });
+        if fits {
+            let l = (needed / unit - 1e-9).ceil() * unit;
+            return (l, num(l));
         }
-        r += 1.0;
     }
-    start
+    let dx = dx.unwrap_or(0.001 * depth);
+    let n = (needed / dx - 1e-9).ceil();
+    let l = n * dx;
+    (l, format!("{l} (= {n} dx)"))
 }
 
 /// How the cost of an SPH run grows when H/dx goes from `from` to `to`: particles as
@@ -976,16 +995,11 @@ fn reflection_warning(case: &Case, w: &WaveQuantities, p: &Propagation, out: &mu
     let x_far = p.probes.iter().map(|a| a.x).fold(0.0, Real::max);
     // (2L - x)/c_g >= t_end at every probe and at the paddle.
     let needed = 0.5 * (cg * t_end + x_far);
-    let step = case
-        .sph
-        .as_ref()
-        .map(|s| s.dx(case.depth()))
-        .filter(|&dx| {
-            let n = 0.1 * case.depth() / dx;
-            (n - n.round()).abs() > 1e-6
-        })
-        .unwrap_or(0.1 * case.depth());
-    let new_length = (needed / step).ceil() * step;
+    let (new_length, new_length_text) = whole_length(
+        needed,
+        case.depth(),
+        case.sph.as_ref().map(|s| s.dx(case.depth())),
+    );
     let particles = case.sph.as_ref().map_or(String::new(), |s| {
         let dx = s.dx(case.depth());
         format!(
@@ -1017,10 +1031,9 @@ fn reflection_warning(case: &Case, w: &WaveQuantities, p: &Propagation, out: &mu
             num(p.forerunner_back_at_paddle)
         ),
         fix: format!(
-            "tank.length = {} m (2L - x_probe >= c_g t_end at every probe and at the paddle){particles}; \
-             or output.t_end <= {} s; or an absorbing beach at the far end (DESIGN section 5; \
-             not yet in the case schema)",
-            num(new_length),
+            "tank.length = {new_length_text} m (2L - x_probe >= c_g t_end at every probe and at \
+             the paddle){particles}; or output.t_end <= {} s; or an absorbing beach at the far \
+             end (DESIGN section 5; not yet in the case schema)",
             num(t_ok)
         ),
     });
@@ -1365,6 +1378,23 @@ mod tests {
         assert_eq!(whole_resolution(400.0, 23.9, 1.0), 400.0);
         assert_eq!(whole_resolution(401.0, 23.9, 1.0), 410.0);
         assert_eq!(whole_resolution(55.5, 2.0, 1.0), 56.0);
+        // Terminates on absurd targets.
+        assert_eq!(whole_resolution(1e18, 23.9, 1.0), 1e18);
+        assert!(whole_resolution(Real::NAN, 23.9, 1.0).is_nan());
+    }
+
+    #[test]
+    fn whole_length_is_a_whole_number_of_dx() {
+        assert_eq!(whole_length(8.14, 1.0, Some(1.0 / 130.0)).1, "8.2");
+        assert_eq!(whole_length(8.14, 1.0, None).1, "8.2");
+        // H/dx = 128: H/1000 is 0.128 dx, no round grid; a multiple of dx.
+        let (l, text) = whole_length(8.14, 1.0, Some(1.0 / 128.0));
+        let n = l * 128.0;
+        assert!(
+            (n - n.round()).abs() < 1e-9 && (8.14..8.14 + 1.0 / 128.0).contains(&l),
+            "{text}"
+        );
+        assert!(text.contains("dx"), "{text}");
     }
 
     #[test]

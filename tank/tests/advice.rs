@@ -652,3 +652,31 @@ fn warnings_are_complete() {
     }
     assert_eq!(seen.len(), WARNING_CODES.len() - 1, "{seen:?}"); // all but no-sph-parameters
 }
+
+/// The paper's Fig. 3: alpha = 0.05 and H/dx = 60, 120, 240, 480 give
+/// beta = 0.2193, 0.1093, 0.0545, 0.0274 sqrt(g/H) (the caption's figures, within 1%).
+#[test]
+fn standing_wave_betas_of_figure_3() {
+    let text = r#"
+[tank]
+depth = 1.0
+length = 1.0
+[initial.standing_wave]
+amplitude = 0.0333333333333333
+[sph]
+resolution = 120
+alpha = 0.05
+[output]
+t_end = 10.0
+interval = 0.05
+"#;
+    for (res, paper) in [(60, 0.2193), (120, 0.1093), (240, 0.0545), (480, 0.0274)] {
+        let set = format!("sph.resolution={res}");
+        let a = advise(&parse(text, &[&set]), Solver::Sph, None);
+        let beta = sph(&a).beta.unwrap_or(0.0) / G.sqrt();
+        assert!(
+            (beta / paper - 1.0).abs() < 0.01,
+            "H/dx = {res}: {beta} vs {paper}"
+        );
+    }
+}
