@@ -489,15 +489,23 @@ pub fn advise(case: &Case, solver: Solver, costs: Option<&Costs>) -> Advice {
                     "the case has no [sph] section, so the {solver} run has no resolution"
                 ),
                 reason: "the particle spacing dx = H/resolution sets every SPH figure".into(),
-                fix: format!(
-                    "add [sph] with resolution = H/dx (for example {} for lambda/dx >= 100), \
-                     or pass --resolution",
-                    wave.as_ref().map_or(40.0, |w| whole_resolution(
-                        WAVELENGTH_DX_MIN * case.depth() / w.wavelength,
-                        case.tank.length,
-                        case.depth()
-                    ))
-                ),
+                fix: match wave.as_ref().filter(|w| w.amplitude > 0.0) {
+                    Some(w) => format!(
+                        "add [sph] with resolution = H/dx, for example {} (lambda/dx >= {} and \
+                         A/dx >= {}), or pass --resolution",
+                        num(whole_resolution(
+                            (WAVELENGTH_DX_MIN * case.depth() / w.wavelength)
+                                .max(AMPLITUDE_DX_MIN * case.depth() / w.amplitude),
+                            case.tank.length,
+                            case.depth()
+                        )),
+                        num(WAVELENGTH_DX_MIN),
+                        num(AMPLITUDE_DX_MIN)
+                    ),
+                    None => "add [sph] with resolution = H/dx (at least 4, as the case \
+                             validation requires), or pass --resolution"
+                        .into(),
+                },
             }),
         }
     }
