@@ -1,1 +1,9 @@
-fn main() {}
+//! `nwt`, the numerical wave tank: command-line program.
+
+mod cli;
+mod plot;
+mod report;
+
+fn main() -> std::process::ExitCode {
+    cli::main()
+}

@@ -1,0 +1,340 @@
+//! Solid boundaries by fixed ghost particles (Antuono et al. 2011, Section 2;
+//! Colagrossi et al. 2009): layers of ghosts fixed in the frame of each body,
+//! each with an interpolation node (its mirror image inside the fluid) where the
+//! fluid's fields are interpolated by first-order MLS, then mirrored with free
+//! slip and the Neumann pressure condition of eq. (7).
+
+use tank::math::{Real, Vec2};
+use tank::wavemaker::{RigidMotion, Wavemaker};
+
+use crate::equations::SchemeParams;
+use crate::kernel::Kernel;
+use crate::neighbours::NeighbourList;
+
+/// How a body moves.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BodyMotion {
+    /// At rest.
+    Fixed,
+    /// A wave maker (piston or flap) following its law.
+    Wavemaker(Wavemaker),
+}
+
+impl BodyMotion {
+    /// The rigid motion at time t (s).
+    pub fn at(&self, t: Real) -> RigidMotion {
+        match self {
+            Self::Fixed => RigidMotion::fixed(),
+            Self::Wavemaker(w) => w.motion(t),
+        }
+    }
+}
+
+/// A solid body of the tank.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    /// What it is ("paddle", "bottom", "end wall", ...).
+    pub name: String,
+    /// How it moves.
+    pub motion: BodyMotion,
+}
+
+/// How a ghost mirrors the fluid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mirror {
+    /// Across a straight wall: tangential velocity kept, normal reversed.
+    Wall,
+    /// Through a corner point (convex for the ghost region): both components reversed.
+    Corner,
+}
+
+/// All ghost particles of all bodies, struct-of-arrays. Rest quantities are in
+/// the body's rest configuration; current ones are placed by [`GhostLayer::place`].
+#[derive(Debug, Clone, Default)]
+pub struct GhostLayer {
+    /// The bodies.
+    pub bodies: Vec<Body>,
+    /// Body of each ghost.
+    pub body: Vec<u16>,
+    /// Mirror kind of each ghost.
+    pub mirror: Vec<Mirror>,
+    /// Rest position (m).
+    pub rest_pos: Vec<Vec2>,
+    /// Rest position of the interpolation node (m).
+    pub rest_node: Vec<Vec2>,
+    /// Rest outward normal of the wall (unit; for a corner, along ghost - node).
+    pub rest_normal: Vec<Vec2>,
+    /// Current position (m).
+    pub pos: Vec<Vec2>,
+    /// Current interpolation node (m).
+    pub node: Vec<Vec2>,
+    /// Current outward normal.
+    pub normal: Vec<Vec2>,
+    /// Current motion of each body.
+    pub motion: Vec<RigidMotion>,
+    /// Velocity (m/s), set by [`GhostLayer::mirror_fields`].
+    pub u: Vec<Vec2>,
+    /// Density (kg/m^3).
+    pub rho: Vec<Real>,
+    /// Pressure (Pa).
+    pub p: Vec<Real>,
+    /// Density gradient at the node, used as the ghost's <grad rho>^L in the delta term (kg/m^4).
+    pub grad_rho: Vec<Vec2>,
+    /// How each node was interpolated in the last call (for diagnostics and tests).
+    pub method: Vec<Interpolation>,
+}
+
+/// How the fluid's fields were interpolated at a node.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Interpolation {
+    /// First-order moving least squares (basis 1, x, y).
+    #[default]
+    Mls,
+    /// Shepard's normalized sum (the MLS matrix was ill-conditioned).
+    Shepard,
+    /// No fluid within the kernel support: p = 0 and the body's velocity.
+    Empty,
+}
+
+impl GhostLayer {
+    /// Adds a body and returns its index.
+    pub fn add_body(&mut self, name: &str, motion: BodyMotion) -> u16 {
+        self.bodies.push(Body { name: name.to_owned(), motion });
+        self.motion.push(RigidMotion::fixed());
+        (self.bodies.len() - 1) as u16
+    }
+
+    fn push(&mut self, body: u16, mirror: Mirror, pos: Vec2, node: Vec2, normal: Vec2) {
+        self.body.push(body);
+        self.mirror.push(mirror);
+        self.rest_pos.push(pos);
+        self.rest_node.push(node);
+        self.rest_normal.push(normal);
+    }
+
+    /// Lays ghosts behind the straight wall from `a` to `b` (rest frame) whose
+    /// outward normal (out of the fluid) is `normal`: body nodes every `ds` from
+    /// ds/2, then `layers` ghosts at ds/2, 3ds/2, ... outward, each with its node
+    /// mirrored inward.
+    pub fn add_wall(&mut self, body: u16, a: Vec2, b: Vec2, normal: Vec2, ds: Real, layers: usize) {
+        let len = (b - a).norm();
+        let t = (b - a) / len;
+        let count = (len / ds).round() as usize;
+        let step = len / count.max(1) as Real;
+        for i in 0..count {
+            let w = a + (i as Real + 0.5) * step * t;
+            for k in 0..layers {
+                let d = (k as Real + 0.5) * ds;
+                self.push(body, Mirror::Wall, w + d * normal, w - d * normal, normal);
+            }
+        }
+    }
+
+    /// Lays the ghosts of the quadrant outside a corner `c` between two walls
+    /// with outward normals `n1` and `n2`, mirrored through the corner point.
+    pub fn add_corner(&mut self, body: u16, c: Vec2, n1: Vec2, n2: Vec2, ds: Real, layers: usize) {
+        for k in 0..layers {
+            for l in 0..layers {
+                let g = c + (k as Real + 0.5) * ds * n1 + (l as Real + 0.5) * ds * n2;
+                let n = (g - c).normalize();
+                self.push(body, Mirror::Corner, g, 2.0 * c - g, n);
+            }
+        }
+    }
+
+    /// Number of ghosts.
+    pub fn len(&self) -> usize {
+        self.rest_pos.len()
+    }
+
+    /// True if there are no ghosts.
+    pub fn is_empty(&self) -> bool {
+        self.rest_pos.is_empty()
+    }
+
+    /// Places every ghost, node and normal with its body's motion at time t.
+    pub fn place(&mut self, t: Real) {
+        for (m, b) in self.motion.iter_mut().zip(&self.bodies) {
+            *m = b.motion.at(t);
+        }
+        let n = self.len();
+        self.pos.resize(n, Vec2::zeros());
+        self.node.resize(n, Vec2::zeros());
+        self.normal.resize(n, Vec2::zeros());
+        for g in 0..n {
+            let m = &self.motion[self.body[g] as usize];
+            self.pos[g] = m.place(self.rest_pos[g]);
+            self.node[g] = m.place(self.rest_node[g]);
+            self.normal[g] = m.rotate(self.rest_normal[g]);
+        }
+    }
+
+    /// Interpolates the fluid at every node and sets the ghosts' velocity,
+    /// pressure, density and density gradient (free slip, eq. 7).
+    ///
+    /// `near` lists, for each ghost's node, the fluid particles (indices into `r`)
+    /// within the kernel support or more. Uses rayon over ghosts; each ghost writes
+    /// only its own values.
+    #[allow(clippy::too_many_arguments)]
+    pub fn mirror_fields(&mut self, near: &NeighbourList, r: &[Vec2], u: &[Vec2], rho: &[Real], vol: &[Real], k: &Kernel, s: &SchemeParams) {
+        use rayon::prelude::*;
+        let n = self.len();
+        self.u.resize(n, Vec2::zeros());
+        self.rho.resize(n, 0.0);
+        self.p.resize(n, 0.0);
+        self.grad_rho.resize(n, Vec2::zeros());
+        self.method.resize(n, Interpolation::Mls);
+        let (pos, node, normal, body, mirror, motion) = (&self.pos, &self.node, &self.normal, &self.body, &self.mirror, &self.motion);
+        let out: Vec<(Vec2, Real, Real, Vec2, Interpolation)> = (0..n)
+            .into_par_iter()
+            .map(|g| {
+                let m = &motion[body[g] as usize];
+                let (rn, rg) = (node[g], pos[g]);
+                let ub_node = m.point_velocity(rn);
+                let fit = interpolate(near.of(g).iter().map(|&j| j as usize), r, u, rho, vol, k, rn);
+                let (u_node, rho_node, grad_node, method) = match fit {
+                    None => (ub_node, s.rho0, Vec2::zeros(), Interpolation::Empty),
+                    Some(f) => (f.u, f.rho, f.grad_rho.unwrap_or(f.rho * s.gravity / (s.c0 * s.c0)), f.method),
+                };
+                // Free slip in the body's frame.
+                let rel = u_node - ub_node;
+                let mirrored = match mirror[g] {
+                    Mirror::Wall => rel - 2.0 * rel.dot(&normal[g]) * normal[g],
+                    Mirror::Corner => -rel,
+                };
+                let ug = m.point_velocity(rg) + mirrored;
+                // Neumann condition (eq. 7): dp/dn = rho [(g - a_b).n - (u_b - u).(omega_b x n)],
+                // applied along the segment node -> ghost (length 2d along n for a wall).
+                let (p_node, p_ghost) = if method == Interpolation::Empty {
+                    (0.0, 0.0)
+                } else {
+                    let p_node = s.pressure(rho_node);
+                    let d = rg - rn;
+                    let a_b = m.point_acceleration(rn);
+                    let mut dp = rho_node * (s.gravity - a_b).dot(&d);
+                    if mirror[g] == Mirror::Wall {
+                        let n = normal[g];
+                        let omega_x_n = m.omega * Vec2::new(-n.y, n.x);
+                        dp -= rho_node * (ub_node - u_node).dot(&omega_x_n) * d.norm();
+                    }
+                    (p_node, p_node + dp)
+                };
+                let _ = p_node;
+                (ug, s.density(p_ghost), p_ghost, grad_node, method)
+            })
+            .collect();
+        for (g, (ug, rg, pg, gr, me)) in out.into_iter().enumerate() {
+            self.u[g] = ug;
+            self.rho[g] = rg;
+            self.p[g] = pg;
+            self.grad_rho[g] = gr;
+            self.method[g] = me;
+        }
+    }
+}
+
+/// The fluid's fields interpolated at a point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interpolated {
+    /// Velocity (m/s).
+    pub u: Vec2,
+    /// Density (kg/m^3).
+    pub rho: Real,
+    /// Density gradient (kg/m^4), from the MLS fit; None with Shepard.
+    pub grad_rho: Option<Vec2>,
+    /// How.
+    pub method: Interpolation,
+}
+
+/// First-order MLS (basis 1, x, y; kernel weights W V_j) of u and rho at `at`;
+/// Shepard's sum where the 3x3 moment matrix is ill-conditioned (reciprocal
+/// condition number below 1e-3 in the 1-norm, coordinates scaled by h); None
+/// where no fluid particle lies within the support.
+pub fn interpolate(candidates: impl Iterator<Item = usize>, r: &[Vec2], u: &[Vec2], rho: &[Real], vol: &[Real], k: &Kernel, at: Vec2) -> Option<Interpolated> {
+    use nalgebra::{Matrix3, Vector3};
+    let inv_h = 1.0 / k.h;
+    let mut m = Matrix3::<Real>::zeros();
+    let mut bu = Vector3::<Real>::zeros();
+    let mut bv = Vector3::<Real>::zeros();
+    let mut br = Vector3::<Real>::zeros();
+    let mut shep = 0.0;
+    for j in candidates {
+        let d = r[j] - at;
+        let w = k.w(d.norm_squared());
+        if w <= 0.0 {
+            continue;
+        }
+        let wv = w * vol[j];
+        let basis = Vector3::new(1.0, d.x * inv_h, d.y * inv_h);
+        m += wv * basis * basis.transpose();
+        bu += wv * u[j].x * basis;
+        bv += wv * u[j].y * basis;
+        br += wv * rho[j] * basis;
+        shep += wv;
+    }
+    if shep <= 0.0 {
+        return None;
+    }
+    if let Some(inv) = m.try_inverse() {
+        let norm1 = |a: &Matrix3<Real>| (0..3).map(|c| a.column(c).abs().sum()).fold(0.0, Real::max);
+        let rcond = 1.0 / (norm1(&m) * norm1(&inv));
+        if rcond.is_finite() && rcond > 1e-3 {
+            let cu = inv * bu;
+            let cv = inv * bv;
+            let cr = inv * br;
+            return Some(Interpolated {
+                u: Vec2::new(cu[0], cv[0]),
+                rho: cr[0],
+                grad_rho: Some(Vec2::new(cr[1], cr[2]) * inv_h),
+                method: Interpolation::Mls,
+            });
+        }
+    }
+    Some(Interpolated { u: Vec2::new(bu[0], bv[0]) / shep, rho: br[0] / shep, grad_rho: None, method: Interpolation::Shepard })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::neighbours::CellGrid;
+    use tank::case::KernelKind;
+
+    fn near(grid: &CellGrid, at: Vec2) -> Vec<usize> {
+        let mut v = Vec::new();
+        grid.for_each_near(at, |j| v.push(j));
+        v
+    }
+
+    /// MLS of first order reproduces a linear field exactly, also near the edge of the particles.
+    #[test]
+    fn mls_reproduces_linear_fields_near_a_free_edge() {
+        let dx = 0.01;
+        let k = Kernel::new(KernelKind::Gaussian, 4.0 / 3.0 * dx);
+        let mut r = Vec::new();
+        for i in 0..40 {
+            for j in 0..20 {
+                r.push(Vec2::new((i as Real + 0.5) * dx, -(j as Real + 0.5) * dx));
+            }
+        }
+        let lin = |p: Vec2| 1000.0 + 3.0 * p.x - 7.0 * p.y;
+        let rho: Vec<Real> = r.iter().map(|&p| lin(p)).collect();
+        let u: Vec<Vec2> = r.iter().map(|&p| Vec2::new(p.y, 2.0 * p.x)).collect();
+        let vol = vec![dx * dx; r.len()];
+        let grid = CellGrid::build(&r, k.support);
+        for at in [Vec2::new(0.2, -0.1), Vec2::new(0.2, -0.01), Vec2::new(0.2, -0.001)] {
+            let f = interpolate(near(&grid, at).into_iter(), &r, &u, &rho, &vol, &k, at).expect("neighbours");
+            assert_eq!(f.method, Interpolation::Mls, "at {at:?}");
+            assert!((f.rho - lin(at)).abs() < 1e-9, "{} vs {}", f.rho, lin(at));
+            let g = f.grad_rho.expect("gradient");
+            assert!((g - Vec2::new(3.0, -7.0)).norm() < 1e-6, "{g:?}");
+            assert!((f.u - Vec2::new(at.y, 2.0 * at.x)).norm() < 1e-9);
+        }
+        // One particle alone: the MLS matrix is singular and Shepard is used; nothing in reach: None.
+        let lone = vec![Vec2::zeros()];
+        let grid = CellGrid::build(&lone, k.support);
+        let f = interpolate(near(&grid, Vec2::new(dx, 0.0)).into_iter(), &lone, &[Vec2::new(1.0, 0.0)], &[1000.0], &[dx * dx], &k, Vec2::new(dx, 0.0)).expect("one");
+        assert_eq!(f.method, Interpolation::Shepard);
+        assert!((f.rho - 1000.0).abs() < 1e-9);
+        assert!(interpolate(near(&grid, Vec2::new(1.0, 0.0)).into_iter(), &lone, &[Vec2::zeros()], &[1000.0], &[dx * dx], &k, Vec2::new(1.0, 0.0)).is_none());
+    }
+}

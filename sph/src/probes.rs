@@ -1,0 +1,115 @@
+//! Kernel-based wave probes. The free-surface elevation on the vertical line
+//! x = x_p is the height where the kernel-interpolated fill fraction
+//! F(y) = sum_j W(|(x_p, y) - r_j|) V_j crosses 1/2, the first crossing met coming
+//! down from above the highest particle near the line, refined by bisection.
+
+use tank::math::{Real, Vec2};
+
+use crate::kernel::Kernel;
+use crate::neighbours::CellGrid;
+
+/// How eta is measured, as written in summary.json.
+pub const PROBE_METHOD: &str = "eta(x) is the height on the vertical line at x where the kernel fill fraction sum_j W V_j of the fluid particles crosses 1/2 (first crossing from above, bisection to 1e-6 dx)";
+
+/// Measures the elevation of the free surface on vertical lines.
+#[derive(Debug)]
+pub struct ProbeField<'a> {
+    grid: CellGrid,
+    r: &'a [Vec2],
+    vol: Vec<Real>,
+    kernel: Kernel,
+    dx: Real,
+    bin: Real,
+    x0: Real,
+    top: Vec<Real>,
+}
+
+impl<'a> ProbeField<'a> {
+    /// Prepares probes over fluid positions `r` with densities `rho` and particle mass `mass`.
+    pub fn new(r: &'a [Vec2], rho: &[Real], mass: Real, kernel: Kernel, dx: Real) -> Self {
+        let grid = CellGrid::build(r, kernel.support);
+        let vol = rho.iter().map(|&d| mass / d).collect();
+        let bin = kernel.support;
+        let x0 = r.iter().map(|p| p.x).fold(Real::INFINITY, Real::min) - bin;
+        let x1 = r.iter().map(|p| p.x).fold(Real::NEG_INFINITY, Real::max) + bin;
+        let nb = if x1 > x0 { ((x1 - x0) / bin).ceil() as usize + 1 } else { 1 };
+        let mut top = vec![Real::NEG_INFINITY; nb];
+        for p in r {
+            let b = ((p.x - x0) / bin).floor() as usize;
+            if let Some(t) = top.get_mut(b) {
+                *t = t.max(p.y);
+            }
+        }
+        Self { grid, r, vol, kernel, dx, bin, x0, top }
+    }
+
+    /// The fill fraction F at a point.
+    pub fn fill(&self, p: Vec2) -> Real {
+        let mut s = 0.0;
+        self.grid.for_each_near(p, |j| s += self.kernel.w((p - self.r[j]).norm_squared()) * self.vol[j]);
+        s
+    }
+
+    /// Elevation eta (m) at x, or None where no water is within the support of the line.
+    pub fn elevation(&self, x: Real) -> Option<Real> {
+        let b0 = ((x - self.kernel.support - self.x0) / self.bin).floor().max(0.0) as usize;
+        let b1 = (((x + self.kernel.support - self.x0) / self.bin).floor().max(0.0) as usize).min(self.top.len() - 1);
+        let ymax = self.top.get(b0..=b1)?.iter().copied().fold(Real::NEG_INFINITY, Real::max);
+        if !ymax.is_finite() {
+            return None;
+        }
+        let step = 0.25 * self.dx;
+        let mut hi = ymax + self.kernel.support;
+        let ylow = self.r.iter().map(|p| p.y).fold(Real::INFINITY, Real::min);
+        let mut lo = hi - step;
+        loop {
+            if self.fill(Vec2::new(x, lo)) >= 0.5 {
+                break;
+            }
+            hi = lo;
+            lo -= step;
+            if lo < ylow {
+                return None;
+            }
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if self.fill(Vec2::new(x, mid)) >= 0.5 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+            if hi - lo < 1e-6 * self.dx {
+                break;
+            }
+        }
+        Some(0.5 * (lo + hi))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tank::case::KernelKind;
+
+    #[test]
+    fn flat_lattice_reads_zero_and_follows_a_step() {
+        let dx = 0.02;
+        let k = Kernel::new(KernelKind::Gaussian, 4.0 / 3.0 * dx);
+        let mut r = Vec::new();
+        for i in 0..100 {
+            // The columns right of x = 1 hold two more rows: the surface is at +2 dx there.
+            let rows = if i >= 50 { 52 } else { 50 };
+            for j in 0..rows {
+                r.push(Vec2::new((i as Real + 0.5) * dx, -1.0 + (j as Real + 0.5) * dx));
+            }
+        }
+        let rho = vec![1000.0; r.len()];
+        let p = ProbeField::new(&r, &rho, 1000.0 * dx * dx, k, dx);
+        let eta = p.elevation(0.5).expect("water");
+        assert!(eta.abs() < 0.02 * dx, "eta = {eta}");
+        let eta = p.elevation(1.5).expect("water");
+        assert!((eta - 2.0 * dx).abs() < 0.02 * dx, "eta = {eta}");
+        assert!(p.elevation(5.0).is_none());
+    }
+}

@@ -1,0 +1,176 @@
+//! A whole SPH run of a case, writing the outputs of DESIGN section 8:
+//! summary.json, probes.csv, energy.csv and surface/<time>.csv.
+
+use std::path::Path;
+use std::time::Instant;
+
+use tank::case::Case;
+use tank::math::Real;
+use tank::output::{write_surface, SeriesWriter, Summary};
+
+use crate::probes::{ProbeField, PROBE_METHOD};
+use crate::solver::{Solver, SphError};
+
+/// Options of a run besides the case.
+#[derive(Default)]
+pub struct RunOptions {
+    /// H/dx, overriding the case's `sph.resolution`.
+    pub resolution: Option<Real>,
+    /// End time (s), overriding the case's `output.t_end`.
+    pub t_end: Option<Real>,
+    /// Threads of the rayon pool the run is in (reported in the summary).
+    pub threads: usize,
+    /// Called with the simulated time after each step.
+    pub progress: Option<Box<dyn Fn(Real) + Send + Sync>>,
+}
+
+/// Why a run could not be done (an instability is not an error: it ends the
+/// run with status "stopped: ..." in the summary).
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The scene cannot be built.
+    #[error(transparent)]
+    Sph(#[from] SphError),
+    /// An output could not be written.
+    #[error("writing outputs: {0}")]
+    Io(#[from] std::io::Error),
+}
+
+/// Runs the SPH on `case` and writes into `out_dir` (which must exist).
+pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, RunError> {
+    let mut case = case.clone();
+    if let (Some(r), Some(s)) = (opts.resolution, case.sph.as_mut()) {
+        s.resolution = r;
+    }
+    if let Some(t) = opts.t_end {
+        case.output.t_end = t;
+    }
+    let start = Instant::now();
+    let mut solver = Solver::from_case(&case)?;
+    let names: Vec<&str> = std::iter::once("t").chain(case.output.probes.iter().map(|p| p.name.as_str())).collect();
+    let mut probes = SeriesWriter::create(&out_dir.join("probes.csv"), &names)?;
+    let mut energy = SeriesWriter::create(&out_dir.join("energy.csv"), &["t", "kinetic", "potential", "total", "mass"])?;
+    let t_end = case.output.t_end;
+    let interval = case.output.interval;
+    let mut snapshots: Vec<Real> = case.output.snapshots.clone();
+    snapshots.sort_by(Real::total_cmp);
+    let mut next_snapshot = 0;
+    let mut next_output = 0.0;
+    let e0 = solver.kinetic_energy() + solver.potential_energy();
+    let mass0 = solver.mass();
+    let mut max_rho_dev: Real = 0.0;
+    let mut max_speed: Real = 0.0;
+    let eps_t = 1e-9 * solver.dt;
+    let mut status = "completed".to_owned();
+    let mut step_time = 0.0;
+    loop {
+        let t = solver.t;
+        if t >= next_output - eps_t {
+            write_outputs(&solver, &case, &mut probes, &mut energy)?;
+            next_output += interval;
+        }
+        while next_snapshot < snapshots.len() && t >= snapshots[next_snapshot] - 0.5 * solver.dt {
+            write_snapshot(&solver, out_dir, t)?;
+            next_snapshot += 1;
+        }
+        if t >= t_end - eps_t {
+            break;
+        }
+        let s0 = Instant::now();
+        solver.step();
+        step_time += s0.elapsed().as_secs_f64();
+        let (d, v) = solver.extremes();
+        max_rho_dev = max_rho_dev.max(d);
+        max_speed = max_speed.max(v);
+        if let Err(e) = solver.check() {
+            status = format!("stopped: {e}");
+            break;
+        }
+        if let Some(p) = &opts.progress {
+            p(solver.t);
+        }
+    }
+    let e1 = solver.kinetic_energy() + solver.potential_energy();
+    let wall = start.elapsed().as_secs_f64();
+    let sp = case.sph.clone().unwrap_or_else(|| unreachable_params());
+    let mut extra = serde_json::Map::new();
+    let n = solver.particles();
+    let us = if solver.steps > 0 { 1e6 * step_time / (solver.steps as Real * n as Real) } else { 0.0 };
+    let put = |m: &mut serde_json::Map<String, serde_json::Value>, k: &str, v: serde_json::Value| {
+        m.insert(k.to_owned(), v);
+    };
+    put(&mut extra, "dx", dx_json(solver.dx));
+    put(&mut extra, "h_over_dx", sp.h_over_dx.into());
+    put(&mut extra, "alpha", sp.alpha.into());
+    put(&mut extra, "delta", sp.delta.into());
+    put(&mut extra, "xsph", sp.xsph.into());
+    put(&mut extra, "c0", solver.eval.params.c0.into());
+    put(&mut extra, "kernel", format!("{:?}", sp.kernel).into());
+    put(&mut extra, "ghosts", solver.eval.ghosts.len().into());
+    put(&mut extra, "us_per_particle_step", us.into());
+    put(&mut extra, "step_time", step_time.into());
+    put(&mut extra, "mass_drift", ((solver.mass() - mass0) / mass0).into());
+    put(&mut extra, "energy_change", (if e0 != 0.0 { (e1 - e0) / e0.abs() } else { e1 }).into());
+    put(&mut extra, "max_density_deviation", max_rho_dev.into());
+    put(&mut extra, "max_speed_over_c0", max_speed.into());
+    put(&mut extra, "neighbour_list_builds", solver.eval.list_builds.into());
+    put(&mut extra, "probe_method", PROBE_METHOD.into());
+    put(&mut extra, "t_nd", (solver.t / case.time_scale()).into());
+    let summary = Summary {
+        case: case.name.clone(),
+        solver: "sph".into(),
+        status,
+        resolution: sp.resolution,
+        particles: Some(n),
+        nodes: None,
+        steps: solver.steps,
+        dt: solver.dt,
+        t_end: solver.t,
+        wall_time: wall,
+        threads: opts.threads.max(1),
+        extra,
+    };
+    summary.write(out_dir)?;
+    Ok(summary)
+}
+
+fn dx_json(dx: Real) -> serde_json::Value {
+    dx.into()
+}
+
+fn unreachable_params() -> tank::case::SphParams {
+    // Solver::from_case has already refused a case without [sph].
+    tank::case::SphParams {
+        resolution: 0.0,
+        h_over_dx: 0.0,
+        alpha: 0.0,
+        delta: 0.0,
+        xsph: 0.0,
+        c0_factor: 0.0,
+        cfl: 0.0,
+        dt: None,
+        kernel: Default::default(),
+    }
+}
+
+fn write_outputs(s: &Solver, case: &Case, probes: &mut SeriesWriter, energy: &mut SeriesWriter) -> std::io::Result<()> {
+    if !case.output.probes.is_empty() {
+        let field = ProbeField::new(&s.state.r, &s.state.rho, s.eval.params.mass, s.eval.kernel, s.dx);
+        let mut row = vec![s.t];
+        row.extend(case.output.probes.iter().map(|p| field.elevation(p.x).unwrap_or(Real::NAN)));
+        probes.row(&row)?;
+    } else {
+        probes.row(&[s.t])?;
+    }
+    let (k, p) = (s.kinetic_energy(), s.potential_energy());
+    energy.row(&[s.t, k, p, k + p, s.mass()])
+}
+
+fn write_snapshot(s: &Solver, dir: &Path, t: Real) -> std::io::Result<()> {
+    let field = ProbeField::new(&s.state.r, &s.state.rho, s.eval.params.mass, s.eval.kernel, s.dx);
+    let n = (s.length / s.dx).round() as usize;
+    let xs: Vec<Real> = (0..n).map(|i| (i as Real + 0.5) * s.dx).collect();
+    let eta: Vec<Real> = xs.iter().map(|&x| field.elevation(x).unwrap_or(Real::NAN)).collect();
+    write_surface(dir, t, &xs, &eta, "")?;
+    Ok(())
+}

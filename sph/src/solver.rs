@@ -1,0 +1,531 @@
+//! The delta-SPH scene and its time loop: fluid particles (struct of arrays),
+//! the ghost layer of the tank, the neighbour list, and classical RK4 on
+//! (r, u, rho) with dt = CFL dx / c0 (Antuono et al. 2011, Section 3.2).
+
+use rayon::prelude::*;
+use tank::case::{Case, InitialCondition};
+use tank::math::{Real, Vec2};
+
+use crate::equations::{first_pass, second_pass, Fields, Rates, SchemeParams};
+use crate::ghosts::{BodyMotion, GhostLayer};
+use crate::kernel::Kernel;
+use crate::neighbours::{CellGrid, NeighbourList};
+
+/// The state RK4 advances: positions, velocities, densities of the fluid particles.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct State {
+    /// Positions (m).
+    pub r: Vec<Vec2>,
+    /// Velocities (m/s).
+    pub u: Vec<Vec2>,
+    /// Densities (kg/m^3).
+    pub rho: Vec<Real>,
+}
+
+impl State {
+    fn len(&self) -> usize {
+        self.r.len()
+    }
+    /// self = base + c * rates.
+    fn set_axpy(&mut self, base: &State, c: Real, rates: &[Rates]) {
+        self.r.par_iter_mut().zip(&base.r).zip(rates).for_each(|((y, b), k)| *y = b + c * k.dr);
+        self.u.par_iter_mut().zip(&base.u).zip(rates).for_each(|((y, b), k)| *y = b + c * k.du);
+        self.rho.par_iter_mut().zip(&base.rho).zip(rates).for_each(|((y, b), k)| *y = b + c * k.drho);
+    }
+}
+
+/// Why the SPH cannot go on.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SphError {
+    /// The case cannot be built into a scene.
+    #[error("{field}: {reason}")]
+    Unsupported {
+        /// The case field.
+        field: String,
+        /// Why.
+        reason: String,
+    },
+    /// A guard found the state no longer trustworthy.
+    #[error("unstable at t = {t:.6} s (t sqrt(g/H) = {t_nd:.3}): particle {particle} at ({x:.4}, {y:.4}) m: {quantity}")]
+    Unstable {
+        /// Time (s).
+        t: Real,
+        /// Dimensionless time.
+        t_nd: Real,
+        /// Particle id (its index in the initial lattice).
+        particle: u32,
+        /// Its position (m).
+        x: Real,
+        /// Its position (m).
+        y: Real,
+        /// What failed, with the value and the threshold.
+        quantity: String,
+    },
+}
+
+/// Thresholds of the instability guards.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Guards {
+    /// Largest density deviation |rho - rho0|/rho0 beyond the hydrostatic g H/c0^2 (default 0.05):
+    /// past it the weak-compressibility assumption fails.
+    pub density_deviation: Real,
+    /// Largest speed over c0 (default 1/3).
+    pub speed_over_c0: Real,
+}
+
+impl Default for Guards {
+    fn default() -> Self {
+        Self { density_deviation: 0.05, speed_over_c0: 1.0 / 3.0 }
+    }
+}
+
+/// Everything the right-hand side needs besides the state: constants, ghosts,
+/// neighbour lists and scratch buffers (reused from stage to stage).
+#[derive(Debug, Clone)]
+pub struct Evaluator {
+    /// Constants of the scheme.
+    pub params: SchemeParams,
+    /// The kernel.
+    pub kernel: Kernel,
+    /// The ghost layer of the tank's walls.
+    pub ghosts: GhostLayer,
+    /// Skin added to the neighbour radius (m).
+    pub skin: Real,
+    // Points: fluid [0, n), ghosts [n, n + ng).
+    all_r: Vec<Vec2>,
+    all_u: Vec<Vec2>,
+    all_rho: Vec<Real>,
+    all_p: Vec<Real>,
+    all_vol: Vec<Real>,
+    all_grad: Vec<Vec2>,
+    list: NeighbourList,
+    node_list: NeighbourList,
+    list_r: Vec<Vec2>,
+    list_nodes: Vec<Vec2>,
+    /// Smallest eigenvalue of B_i from the last evaluation (free-surface detection).
+    pub lambda_min: Vec<Real>,
+    rates: Vec<Rates>,
+    /// Number of neighbour-list builds so far.
+    pub list_builds: u64,
+}
+
+impl Evaluator {
+    /// An evaluator over the given ghosts (possibly none), with a neighbour-list skin (m).
+    pub fn new(params: SchemeParams, kernel: Kernel, ghosts: GhostLayer, skin: Real) -> Self {
+        Self {
+            params,
+            kernel,
+            ghosts,
+            skin,
+            all_r: vec![],
+            all_u: vec![],
+            all_rho: vec![],
+            all_p: vec![],
+            all_vol: vec![],
+            all_grad: vec![],
+            list: NeighbourList::default(),
+            node_list: NeighbourList::default(),
+            list_r: vec![],
+            list_nodes: vec![],
+            lambda_min: vec![],
+            rates: vec![],
+            list_builds: 0,
+        }
+    }
+
+    /// Forces the neighbour lists to be rebuilt at the next evaluation.
+    pub fn invalidate(&mut self) {
+        self.list_r.clear();
+    }
+
+    /// Places the ghosts at time t, refreshes the lists if needed, gathers the
+    /// combined fields and mirrors the fluid into the ghosts.
+    fn prepare(&mut self, t: Real, y: &State) {
+        let n = y.len();
+        self.ghosts.place(t);
+        let ng = self.ghosts.len();
+        self.all_r.clear();
+        self.all_r.extend_from_slice(&y.r);
+        self.all_r.extend_from_slice(&self.ghosts.pos);
+        // Rebuild when any point moved by more than half the skin since the last build.
+        let half = 0.5 * self.skin;
+        let moved = self.list_r.len() != self.all_r.len()
+            || self.list_r.par_iter().zip(&self.all_r).any(|(a, b)| (a - b).norm_squared() > half * half)
+            || self.list_nodes.par_iter().zip(&self.ghosts.node).any(|(a, b)| (a - b).norm_squared() > half * half);
+        if moved {
+            let radius = self.kernel.support + self.skin;
+            self.list = NeighbourList::build(&self.all_r, &y.r, radius, true);
+            self.node_list = NeighbourList::build(&y.r, &self.ghosts.node, radius, false);
+            self.list_r.clone_from(&self.all_r);
+            self.list_nodes.clone_from(&self.ghosts.node);
+            self.list_builds += 1;
+        }
+        let s = self.params;
+        let vol: Vec<Real> = y.rho.par_iter().map(|&r| s.mass / r).collect();
+        self.ghosts.mirror_fields(&self.node_list, &y.r, &y.u, &y.rho, &vol, &self.kernel, &s);
+        self.all_u.clear();
+        self.all_u.extend_from_slice(&y.u);
+        self.all_u.extend_from_slice(&self.ghosts.u);
+        self.all_rho.clear();
+        self.all_rho.extend_from_slice(&y.rho);
+        self.all_rho.extend_from_slice(&self.ghosts.rho);
+        self.all_p.clear();
+        self.all_p.extend(y.rho.iter().map(|&r| s.pressure(r)));
+        self.all_p.extend_from_slice(&self.ghosts.p);
+        self.all_vol.clear();
+        self.all_vol.extend_from_slice(&vol);
+        self.all_vol.extend(self.ghosts.rho.iter().map(|&r| s.mass / r));
+        self.all_grad.resize(n + ng, Vec2::zeros());
+        self.all_grad[n..].copy_from_slice(&self.ghosts.grad_rho);
+    }
+
+    fn fields(&self) -> Fields<'_> {
+        Fields { r: &self.all_r, u: &self.all_u, rho: &self.all_rho, p: &self.all_p, vol: &self.all_vol }
+    }
+
+    /// The right-hand side of eq. (5) at time t for state y.
+    pub fn rates(&mut self, t: Real, y: &State) -> &[Rates] {
+        self.prepare(t, y);
+        let n = y.len();
+        let k = self.kernel;
+        let s = self.params;
+        let first: Vec<(Vec2, Real)> = {
+            let f = self.fields();
+            let list = &self.list;
+            (0..n).into_par_iter().map(|i| first_pass(i, list.of(i), &f, &k)).map(|fp| (fp.grad_rho, fp.lambda_min)).collect()
+        };
+        self.lambda_min.resize(n, 0.0);
+        for (i, (g, l)) in first.into_iter().enumerate() {
+            self.all_grad[i] = g;
+            self.lambda_min[i] = l;
+        }
+        let mut rates = std::mem::take(&mut self.rates);
+        rates.resize(n, Rates::default());
+        let f = self.fields();
+        let list = &self.list;
+        let grad = &self.all_grad;
+        rates.par_iter_mut().enumerate().for_each(|(i, out)| *out = second_pass(i, list.of(i), &f, grad, &k, &s));
+        self.rates = rates;
+        &self.rates
+    }
+
+    /// Free-surface particles by Marrone et al. (2010): lambda_min(B_i) <= 0.2 is
+    /// free surface; 0.2 < lambda <= 0.75 is tested with the scan region (the
+    /// umbrella of half-size h around T = r_i + h n_i, n_i the normalized
+    /// renormalized gradient of the colour function); lambda > 0.75 is inside.
+    /// Needs a previous call to [`Evaluator::rates`] on the same state.
+    pub fn free_surface(&self, n: usize) -> Vec<bool> {
+        let f = self.fields();
+        let k = self.kernel;
+        let h = k.h;
+        (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let lam = self.lambda_min[i];
+                if lam <= 0.2 {
+                    return true;
+                }
+                if lam > 0.75 {
+                    return false;
+                }
+                let ri = f.r[i];
+                let mut b = tank::math::Mat2::zeros();
+                let mut c = Vec2::zeros();
+                for &j in self.list.of(i) {
+                    let rij = ri - f.r[j as usize];
+                    let (_, fw) = k.w_and_f(rij.norm_squared());
+                    let gw = fw * rij * f.vol[j as usize];
+                    b -= rij * gw.transpose();
+                    c += gw;
+                }
+                let nu = -(crate::equations::renormalization(&b) * c);
+                if nu.norm() == 0.0 {
+                    return true;
+                }
+                let nrm = nu.normalize();
+                let tau = Vec2::new(-nrm.y, nrm.x);
+                let tp = ri + h * nrm;
+                let blocked = self.list.of(i).iter().any(|&j| {
+                    let rj = f.r[j as usize];
+                    let rji = rj - ri;
+                    let rjt = rj - tp;
+                    if rji.norm() >= std::f64::consts::SQRT_2 * h {
+                        rjt.norm() < h
+                    } else {
+                        nrm.dot(&rjt).abs() + tau.dot(&rjt).abs() < h
+                    }
+                });
+                !blocked
+            })
+            .collect()
+    }
+}
+
+/// A delta-SPH simulation of one case.
+#[derive(Debug, Clone)]
+pub struct Solver {
+    /// Right-hand side machinery.
+    pub eval: Evaluator,
+    /// The fluid.
+    pub state: State,
+    /// Particle ids (index in the initial lattice), permuted with the particles.
+    pub id: Vec<u32>,
+    /// Time (s).
+    pub t: Real,
+    /// Time step (s).
+    pub dt: Real,
+    /// Steps taken.
+    pub steps: u64,
+    /// Particle spacing dx (m).
+    pub dx: Real,
+    /// Still water depth H (m).
+    pub depth: Real,
+    /// Tank length L (m).
+    pub length: Real,
+    /// Wall height above the still water level (m).
+    pub freeboard: Real,
+    /// Instability guards.
+    pub guards: Guards,
+    /// Potential energy of the initial state (per unit density, m^4/s^2), the reference of `potential`.
+    pub potential_ref: Real,
+    y0: State,
+    ytmp: State,
+    acc: Vec<Rates>,
+    /// Reorder the particles by cell every this many steps.
+    pub sort_every: u64,
+}
+
+impl Solver {
+    /// Builds the scene of a case: the fluid lattice at spacing dx = H/(H/dx),
+    /// its initial state, and the ghosts of the closed tank.
+    pub fn from_case(case: &Case) -> Result<Self, SphError> {
+        let sp = case.sph.clone().ok_or_else(|| SphError::Unsupported {
+            field: "sph".into(),
+            reason: "the case has no [sph] section".into(),
+        })?;
+        if case.wavemaker.is_some() {
+            return Err(SphError::Unsupported {
+                field: "wavemaker".into(),
+                reason: "moving wave makers in the SPH are not built yet (issue 4); this SPH runs closed tanks".into(),
+            });
+        }
+        let h_w = case.depth();
+        let g = case.gravity();
+        let rho0 = case.tank.density;
+        let dx = sp.dx(h_w);
+        let c0 = sp.c0_factor * (g * h_w).sqrt();
+        let kernel = Kernel::new(sp.kernel, sp.h_over_dx * dx);
+        let params = SchemeParams {
+            rho0,
+            c0,
+            mass: rho0 * dx * dx,
+            alpha: sp.alpha,
+            delta: sp.delta,
+            xsph: sp.xsph,
+            gravity: Vec2::new(0.0, -g),
+        };
+        let nx = (case.tank.length / dx).round() as usize;
+        let ny = (h_w / dx).round() as usize;
+        let mut r = Vec::with_capacity(nx * ny);
+        for j in 0..ny {
+            for i in 0..nx {
+                r.push(Vec2::new((i as Real + 0.5) * dx, -h_w + (j as Real + 0.5) * dx));
+            }
+        }
+        let rho: Vec<Real> = r.iter().map(|p| params.density(rho0 * g * (-p.y))).collect();
+        let u: Vec<Vec2> = match &case.initial {
+            None => vec![Vec2::zeros(); r.len()],
+            Some(InitialCondition::StandingWave(sw)) => {
+                // Gradient of eq. (8): phi_0 = -eps H g/(2 omega) cosh k(y+H)/cosh kH cos kx.
+                let lambda = sw.wavelength.unwrap_or(case.tank.length);
+                let k = 2.0 * tank::math::PI / lambda;
+                let omega = tank::theory::omega_from_wavelength(lambda, h_w, g);
+                let eps = 2.0 * sw.amplitude / h_w;
+                let a = eps * h_w * g / (2.0 * omega) * k / (k * h_w).cosh();
+                r.iter()
+                    .map(|p| Vec2::new(a * (k * (p.y + h_w)).cosh() * (k * p.x).sin(), -a * (k * (p.y + h_w)).sinh() * (k * p.x).cos()))
+                    .collect()
+            }
+        };
+        let freeboard = case.tank.freeboard();
+        let layers = (kernel.support / dx).ceil() as usize;
+        let ghosts = closed_tank_ghosts(case.tank.length, h_w, freeboard, dx, layers);
+        let n = r.len();
+        let state = State { r, u, rho };
+        let mut s = Self {
+            eval: Evaluator::new(params, kernel, ghosts, 0.4 * dx),
+            id: (0..n as u32).collect(),
+            t: 0.0,
+            dt: case.sph_dt().unwrap_or(sp.cfl * dx / c0),
+            steps: 0,
+            dx,
+            depth: h_w,
+            length: case.tank.length,
+            freeboard,
+            guards: Guards::default(),
+            potential_ref: 0.0,
+            y0: state.clone(),
+            ytmp: state.clone(),
+            acc: vec![Rates::default(); n],
+            state,
+            sort_every: 20,
+        };
+        s.potential_ref = s.potential_raw();
+        Ok(s)
+    }
+
+    /// Number of fluid particles.
+    pub fn particles(&self) -> usize {
+        self.state.len()
+    }
+
+    /// Reorders the particles by cell of the kernel support so that neighbours
+    /// are close in memory (counting sort).
+    pub fn sort_particles(&mut self) {
+        let grid = CellGrid::build(&self.state.r, self.eval.kernel.support);
+        let perm = grid.sorted();
+        let s = &self.state;
+        let r: Vec<Vec2> = perm.iter().map(|&i| s.r[i as usize]).collect();
+        let u: Vec<Vec2> = perm.iter().map(|&i| s.u[i as usize]).collect();
+        let rho: Vec<Real> = perm.iter().map(|&i| s.rho[i as usize]).collect();
+        let id: Vec<u32> = perm.iter().map(|&i| self.id[i as usize]).collect();
+        self.state = State { r, u, rho };
+        self.id = id;
+        self.eval.invalidate();
+    }
+
+    /// One classical RK4 step of size dt.
+    pub fn step(&mut self) {
+        if self.steps % self.sort_every == 0 {
+            self.sort_particles();
+        }
+        let (t, dt) = (self.t, self.dt);
+        self.y0.clone_from(&self.state);
+        // k1
+        let k = self.eval.rates(t, &self.y0);
+        self.acc.copy_from_slice(k);
+        self.ytmp.set_axpy(&self.y0, 0.5 * dt, k);
+        // k2
+        let k = self.eval.rates(t + 0.5 * dt, &self.ytmp);
+        self.acc.par_iter_mut().zip(k).for_each(|(a, k)| accumulate(a, k, 2.0));
+        let k2 = k.to_vec();
+        self.ytmp.set_axpy(&self.y0, 0.5 * dt, &k2);
+        // k3
+        let k = self.eval.rates(t + 0.5 * dt, &self.ytmp);
+        self.acc.par_iter_mut().zip(k).for_each(|(a, k)| accumulate(a, k, 2.0));
+        let k3 = k.to_vec();
+        self.ytmp.set_axpy(&self.y0, dt, &k3);
+        // k4
+        let k = self.eval.rates(t + dt, &self.ytmp);
+        self.acc.par_iter_mut().zip(k).for_each(|(a, k)| accumulate(a, k, 1.0));
+        let acc = std::mem::take(&mut self.acc);
+        self.state.set_axpy(&self.y0, dt / 6.0, &acc);
+        self.acc = acc;
+        self.t = t + dt;
+        self.steps += 1;
+    }
+
+    /// Checks the guards; the first particle that fails (lowest id) is reported.
+    pub fn check(&self) -> Result<(), SphError> {
+        let s = &self.eval.params;
+        let g = -s.gravity.y;
+        let hydro = g * self.depth / (s.c0 * s.c0);
+        let rho_tol = self.guards.density_deviation + hydro;
+        let vmax = self.guards.speed_over_c0 * s.c0;
+        let x_lo = -self.eval.kernel.support; // a paddle may move into x < 0 in later issues
+        let bad = (0..self.particles())
+            .into_par_iter()
+            .filter_map(|i| {
+                let (r, u, rho) = (self.state.r[i], self.state.u[i], self.state.rho[i]);
+                let q = if !(r.x.is_finite() && r.y.is_finite() && u.x.is_finite() && u.y.is_finite() && rho.is_finite()) {
+                    "NaN in position, velocity or density".to_owned()
+                } else if ((rho - s.rho0) / s.rho0).abs() > rho_tol {
+                    format!("density deviation |rho - rho0|/rho0 = {:.4} above {:.4} (weak compressibility fails)", ((rho - s.rho0) / s.rho0).abs(), rho_tol)
+                } else if u.norm() > vmax {
+                    format!("speed {:.4} m/s above c0/3 = {:.4} m/s", u.norm(), vmax)
+                } else if r.y < -self.depth || r.x < x_lo || r.x > self.length || r.y > self.freeboard + self.depth {
+                    "escaped the tank (inside a wall or beyond it)".to_owned()
+                } else {
+                    return None;
+                };
+                Some((self.id[i], i, q))
+            })
+            .min_by_key(|(id, _, _)| *id);
+        match bad {
+            None => Ok(()),
+            Some((id, i, quantity)) => Err(SphError::Unstable {
+                t: self.t,
+                t_nd: self.t * (g / self.depth).sqrt(),
+                particle: id,
+                x: self.state.r[i].x,
+                y: self.state.r[i].y,
+                quantity,
+            }),
+        }
+    }
+
+    /// Kinetic energy per unit width and unit density, sum 1/2 V0 |u|^2 with V0 = m/rho0 (m^4/s^2).
+    pub fn kinetic_energy(&self) -> Real {
+        let v0 = self.eval.params.mass / self.eval.params.rho0;
+        0.5 * v0 * self.state.u.iter().map(|u| u.norm_squared()).sum::<Real>()
+    }
+
+    fn potential_raw(&self) -> Real {
+        let v0 = self.eval.params.mass / self.eval.params.rho0;
+        let g = -self.eval.params.gravity.y;
+        v0 * g * self.state.r.iter().map(|r| r.y).sum::<Real>()
+    }
+
+    /// Potential energy per unit width and unit density relative to the initial state (m^4/s^2).
+    pub fn potential_energy(&self) -> Real {
+        self.potential_raw() - self.potential_ref
+    }
+
+    /// Total fluid mass per unit width (kg/m).
+    pub fn mass(&self) -> Real {
+        self.eval.params.mass * self.particles() as Real
+    }
+
+    /// The largest |rho - rho0|/rho0 and the largest |u|/c0 now.
+    pub fn extremes(&self) -> (Real, Real) {
+        let s = &self.eval.params;
+        let d = self.state.rho.iter().map(|r| ((r - s.rho0) / s.rho0).abs()).fold(0.0, Real::max);
+        let v = self.state.u.iter().map(|u| u.norm()).fold(0.0, Real::max) / s.c0;
+        (d, v)
+    }
+
+    /// Free-surface flags of the current state (Marrone et al. 2010).
+    pub fn free_surface(&mut self) -> Vec<bool> {
+        let y = self.state.clone();
+        let _ = self.eval.rates(self.t, &y);
+        self.eval.free_surface(y.len())
+    }
+
+    /// A cell grid over the fluid, for probes.
+    pub fn fluid_grid(&self) -> CellGrid {
+        CellGrid::build(&self.state.r, self.eval.kernel.support)
+    }
+}
+
+#[inline]
+fn accumulate(a: &mut Rates, k: &Rates, c: Real) {
+    a.dr += c * k.dr;
+    a.du += c * k.du;
+    a.drho += c * k.drho;
+}
+
+/// The ghosts of a closed rectangular tank [0, L] x [-H, freeboard]: the left
+/// wall, the bottom and the end wall, and the two bottom corners.
+pub fn closed_tank_ghosts(length: Real, depth: Real, freeboard: Real, dx: Real, layers: usize) -> GhostLayer {
+    let mut g = GhostLayer::default();
+    let top = (((depth + freeboard) / dx).round()) * dx - depth;
+    let left = g.add_body("left wall", BodyMotion::Fixed);
+    g.add_wall(left, Vec2::new(0.0, -depth), Vec2::new(0.0, top), Vec2::new(-1.0, 0.0), dx, layers);
+    g.add_corner(left, Vec2::new(0.0, -depth), Vec2::new(-1.0, 0.0), Vec2::new(0.0, -1.0), dx, layers);
+    let bottom = g.add_body("bottom", BodyMotion::Fixed);
+    g.add_wall(bottom, Vec2::new(0.0, -depth), Vec2::new(length, -depth), Vec2::new(0.0, -1.0), dx, layers);
+    let right = g.add_body("end wall", BodyMotion::Fixed);
+    g.add_wall(right, Vec2::new(length, -depth), Vec2::new(length, top), Vec2::new(1.0, 0.0), dx, layers);
+    g.add_corner(right, Vec2::new(length, -depth), Vec2::new(1.0, 0.0), Vec2::new(0.0, -1.0), dx, layers);
+    g
+}

@@ -1,0 +1,202 @@
+//! Validation of the delta-SPH against theory (CI-sized): still water, the
+//! standing wave against Lighthill (eq. 9) and linear theory, the over-damping
+//! of under-resolved waves (the paper's Fig. 2), thread independence, and the
+//! conservation of linear momentum by the pair forces.
+
+use sph::equations::SchemeParams;
+use sph::ghosts::{interpolate, GhostLayer};
+use sph::kernel::Kernel;
+use sph::neighbours::CellGrid;
+use sph::solver::Evaluator;
+use sph::{Solver, State};
+use tank::case::{Case, KernelKind};
+use tank::math::{Real, Vec2, PI};
+use tank::theory;
+
+const G: Real = 9.81;
+
+fn case(text: &str) -> Case {
+    let c = Case::parse(text, "test.toml", &[]).expect("parses");
+    c.validate("test.toml").expect("valid");
+    c
+}
+
+fn standing_case(resolution: u32, amplitude: Real, alpha: Real) -> Case {
+    case(&format!(
+        "[tank]\ndepth = 1.0\nlength = 1.0\n[initial.standing_wave]\namplitude = {amplitude}\n[sph]\nresolution = {resolution}\nalpha = {alpha}\n[output]\nt_end = 1.0\ninterval = 0.01\n"
+    ))
+}
+
+/// Runs a standing wave for `periods` periods, sampling E_kin and the elevation at the centre.
+fn run_standing(resolution: u32, amplitude: Real, periods: Real) -> (Vec<Real>, Vec<Real>, Vec<Real>, Solver) {
+    let c = standing_case(resolution, amplitude, 0.05);
+    let mut s = Solver::from_case(&c).expect("scene");
+    let omega = theory::omega_from_wavelength(1.0, 1.0, G);
+    let t_end = periods * 2.0 * PI / omega;
+    let (mut t, mut e, mut eta) = (vec![], vec![], vec![]);
+    let every = 2;
+    while s.t < t_end {
+        if s.steps % every == 0 {
+            t.push(s.t);
+            e.push(s.kinetic_energy());
+            let probe = sph::probes::ProbeField::new(&s.state.r, &s.state.rho, s.eval.params.mass, s.eval.kernel, s.dx);
+            eta.push(probe.elevation(0.5).expect("water at the centre"));
+        }
+        s.step();
+        s.check().expect("stable");
+    }
+    (t, e, eta, s)
+}
+
+/// ln of the kinetic energy averaged over each half period (the period of E_kin), fitted to a line.
+fn fitted_beta(t: &[Real], e: &[Real], half: Real) -> Real {
+    let (mut xs, mut ys) = (vec![], vec![]);
+    let mut a = t[0];
+    while a + half <= *t.last().expect("samples") {
+        let idx: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= a && t[i] < a + half).collect();
+        let mean = idx.iter().map(|&i| e[i]).sum::<Real>() / idx.len() as Real;
+        xs.push(a + 0.5 * half);
+        ys.push(mean.ln());
+        a += half;
+    }
+    let n = xs.len() as Real;
+    let (mx, my) = (xs.iter().sum::<Real>() / n, ys.iter().sum::<Real>() / n);
+    let sxy: Real = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: Real = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+    -sxy / sxx
+}
+
+fn period_from_crossings(t: &[Real], f: &[Real]) -> Real {
+    let mut ups = vec![];
+    for i in 1..f.len() {
+        if f[i - 1] < 0.0 && f[i] >= 0.0 {
+            ups.push(t[i - 1] + (t[i] - t[i - 1]) * (-f[i - 1]) / (f[i] - f[i - 1]));
+        }
+    }
+    assert!(ups.len() >= 2, "not enough crossings");
+    (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as Real
+}
+
+/// Still water stays still: after 5 sqrt(H/g) the bottom pressure is within 1%
+/// of rho g H, no particle has entered a wall, and the largest speed is a small
+/// fraction of sqrt(gH).
+#[test]
+fn still_water_stays_still() {
+    let c = case("[tank]\ndepth = 1.0\nlength = 2.0\n[sph]\nresolution = 20\nalpha = 0.02\n[output]\nt_end = 1.6\ninterval = 0.1\n");
+    let mut s = Solver::from_case(&c).expect("scene");
+    let t_end = 5.0 * (1.0 / G).sqrt();
+    while s.t < t_end {
+        s.step();
+        s.check().expect("stable");
+    }
+    let rho0 = c.tank.density;
+    let vol: Vec<Real> = s.state.rho.iter().map(|r| s.eval.params.mass / r).collect();
+    let grid = CellGrid::build(&s.state.r, s.eval.kernel.support);
+    let mut worst: Real = 0.0;
+    for i in 1..10 {
+        let at = Vec2::new(0.2 * i as Real, -1.0);
+        let mut near = vec![];
+        grid.for_each_near(at, |j| near.push(j));
+        let f = interpolate(near.into_iter(), &s.state.r, &s.state.u, &s.state.rho, &vol, &s.eval.kernel, at).expect("fluid at the bottom");
+        let p = s.eval.params.pressure(f.rho);
+        worst = worst.max((p - rho0 * G * 1.0).abs() / (rho0 * G));
+    }
+    assert!(worst < 0.01, "bottom pressure off by {worst}");
+    for r in &s.state.r {
+        assert!(r.y > -1.0 && r.x > 0.0 && r.x < 2.0, "particle in a wall at {r:?}");
+    }
+    let vmax = s.state.u.iter().map(|u| u.norm()).fold(0.0, Real::max);
+    assert!(vmax < 0.02 * G.sqrt(), "largest speed {vmax} m/s = {} sqrt(gH)", vmax / G.sqrt());
+}
+
+/// The standing wave at A/dx = 2 (H/dx = 60, A = H/30, the paper's Fig. 3 case
+/// beta = 0.2193): the period-averaged kinetic energy decays at Lighthill's
+/// beta = 4 nu k^2 within 10%, and the period is that of linear theory within 2%.
+#[test]
+fn standing_wave_follows_lighthill_at_a_over_dx_2() {
+    let (t, e, eta, _) = run_standing(60, 1.0 / 30.0, 4.0);
+    let omega = theory::omega_from_wavelength(1.0, 1.0, G);
+    let nu = theory::sph_viscosity(0.05, 10.0 * G.sqrt(), 4.0 / 3.0 / 60.0);
+    let beta = theory::lighthill_beta(nu, 2.0 * PI);
+    let fit = fitted_beta(&t, &e, PI / omega);
+    let ts = (1.0 / G).sqrt();
+    eprintln!("beta fitted {:.4}, Lighthill {:.4} (sqrt(g/H))", fit * ts, beta * ts);
+    assert!((fit - beta).abs() < 0.1 * beta, "beta fitted {} vs Lighthill {}", fit * ts, beta * ts);
+    let period = period_from_crossings(&t, &eta);
+    let t_lin = 2.0 * PI / omega;
+    eprintln!("period {period:.5} s, linear {t_lin:.5} s");
+    assert!((period - t_lin).abs() < 0.02 * t_lin, "period {period} vs {t_lin}");
+}
+
+/// At A/dx = 0.5 the wave is damped at least 1.5 times faster than Lighthill's
+/// rate (the paper's Fig. 2 finding for A/dx < 1).
+#[test]
+fn under_resolved_standing_wave_is_over_damped() {
+    let res = 60;
+    let (t, e, _, _) = run_standing(res, 0.5 / res as Real, 4.0);
+    let omega = theory::omega_from_wavelength(1.0, 1.0, G);
+    let nu = theory::sph_viscosity(0.05, 10.0 * G.sqrt(), 4.0 / 3.0 / res as Real);
+    let beta = theory::lighthill_beta(nu, 2.0 * PI);
+    let fit = fitted_beta(&t, &e, PI / omega);
+    eprintln!("A/dx = 0.5: beta fitted / Lighthill = {:.3}", fit / beta);
+    assert!(fit > 1.5 * beta, "beta fitted {fit} vs 1.5 x Lighthill {}", 1.5 * beta);
+}
+
+/// The same outputs, bit for bit, with 1 and 2 threads.
+#[test]
+fn identical_results_for_one_and_two_threads() {
+    let c = standing_case(20, 0.05, 0.05);
+    let run = |threads: usize| -> (State, Vec<u32>) {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+        pool.install(|| {
+            let mut s = Solver::from_case(&c).expect("scene");
+            for _ in 0..60 {
+                s.step();
+            }
+            (s.state.clone(), s.id.clone())
+        })
+    };
+    let (a, ia) = run(1);
+    let (b, ib) = run(2);
+    assert_eq!(ia, ib);
+    assert!(a == b, "states differ between 1 and 2 threads");
+}
+
+/// The pair forces (pressure and artificial viscosity) conserve total linear
+/// momentum to round-off: sum_i m du_i = m g N for an isolated patch with random
+/// velocities and densities and no walls.
+#[test]
+fn pair_forces_conserve_linear_momentum() {
+    let dx = 0.01;
+    let rho0 = 1000.0;
+    let params = SchemeParams { rho0, c0: 10.0, mass: rho0 * dx * dx, alpha: 0.05, delta: 0.1, xsph: 0.25, gravity: Vec2::new(0.0, -G) };
+    let kernel = Kernel::new(KernelKind::Gaussian, 4.0 / 3.0 * dx);
+    let mut ev = Evaluator::new(params, kernel, GhostLayer::default(), 0.4 * dx);
+    let mut seed: u64 = 12345;
+    let mut rnd = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((seed >> 11) as Real / (1u64 << 53) as Real) - 0.5
+    };
+    let mut y = State::default();
+    for i in 0..30 {
+        for j in 0..30 {
+            y.r.push(Vec2::new((i as Real + 0.3 * rnd()) * dx, (j as Real + 0.3 * rnd()) * dx));
+            y.u.push(Vec2::new(rnd(), rnd()));
+            y.rho.push(rho0 * (1.0 + 0.01 * rnd()));
+        }
+    }
+    let rates = ev.rates(0.0, &y).to_vec();
+    let n = y.r.len() as Real;
+    // m du_i/dt summed; gravity contributes m g N exactly.
+    let mut total = Vec2::zeros();
+    let mut scale = 0.0;
+    for k in &rates {
+        let f = params.mass * (k.du - params.gravity);
+        total += f;
+        scale += f.norm();
+    }
+    let _ = n;
+    assert!(total.norm() < 1e-12 * scale, "net pair force {total:?} against {scale}");
+    // Mass: every particle keeps its mass, so the total is exact by construction;
+    // the continuity equation's sum of m/rho drho is not a conservation law of eq. (5).
+}

@@ -1,0 +1,303 @@
+//! The command line (clap): run, check, list, report, bench.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand, ValueEnum};
+use tank::case::{Case, CaseError};
+
+/// Exit status of a run that a guard stopped (the outputs up to then are kept).
+pub const EXIT_UNSTABLE: u8 = 3;
+/// Exit status of bad input (nothing was written).
+pub const EXIT_BAD_INPUT: u8 = 2;
+
+#[derive(Parser, Debug)]
+#[command(name = "nwt", version, about = "A 2D numerical wave tank: BEM-MEL potential flow, delta-SPH, and their coupling", long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Which solver runs the case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SolverChoice {
+    /// delta-SPH (Antuono et al. 2011, eq. 5).
+    Sph,
+    /// BEM-MEL fully nonlinear potential flow.
+    Bem,
+    /// BEM far field + SPH near field.
+    Coupled,
+}
+
+impl SolverChoice {
+    fn name(self) -> &'static str {
+        match self {
+            Self::Sph => "sph",
+            Self::Bem => "bem",
+            Self::Coupled => "coupled",
+        }
+    }
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a case and write summary.json, probes.csv, energy.csv and surface/*.csv into --out.
+    Run {
+        /// Case file (or the name of a bundled case, see `nwt list`).
+        case: String,
+        /// Solver.
+        #[arg(long, value_enum, default_value = "sph")]
+        solver: SolverChoice,
+        /// H/dx for the SPH, nodes per wavelength for the BEM.
+        #[arg(long)]
+        resolution: Option<f64>,
+        /// End time (s).
+        #[arg(long)]
+        t_end: Option<f64>,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Override a case field by its dotted path, e.g. --set sph.alpha=0.02 (repeatable).
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        set: Vec<String>,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// Replace the outputs of a previous run in --out.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Validate a case and print what a run would do, running nothing.
+    Check {
+        /// Case file or bundled case name.
+        case: String,
+        /// Solver.
+        #[arg(long, value_enum, default_value = "sph")]
+        solver: SolverChoice,
+        /// H/dx for the SPH, nodes per wavelength for the BEM.
+        #[arg(long)]
+        resolution: Option<f64>,
+        /// Override a case field (repeatable).
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        set: Vec<String>,
+        /// Print the derived quantities and warnings as JSON.
+        #[arg(long)]
+        json: bool,
+        /// First measure this machine's solver costs (a short SPH run) and store
+        /// them for later estimates of wall time and memory.
+        #[arg(long)]
+        calibrate: bool,
+    },
+    /// List the bundled cases.
+    List,
+    /// Validation reports: `standing-wave` (the paper's Figs. 2 and 3).
+    Report {
+        /// Which report.
+        #[arg(value_enum)]
+        which: ReportKind,
+        /// Output directory (default reports/<which>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Largest H/dx of the resolution study (Fig. 3: 60, 120, 240, 480).
+        #[arg(long, default_value_t = 240)]
+        max_resolution: u32,
+        /// Simulated time in wave periods.
+        #[arg(long, default_value_t = 10.0)]
+        periods: f64,
+    },
+    /// Measure the SPH's cost per particle per RK4 step on a still-water tank.
+    Bench {
+        /// Approximate number of fluid particles.
+        #[arg(long, default_value_t = 100_000)]
+        particles: usize,
+        /// RK4 steps to time (after 2 warm-up steps).
+        #[arg(long, default_value_t = 20)]
+        steps: u64,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+}
+
+/// Which report.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ReportKind {
+    /// E_kin(t) of the standing wave against Lighthill's eq. (9), the paper's Figs. 2 and 3.
+    StandingWave,
+}
+
+/// The folder of the bundled cases.
+pub fn cases_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("cases")
+}
+
+/// Resolves a case argument: a path, or the name of a bundled case.
+pub fn resolve_case(arg: &str) -> PathBuf {
+    let p = PathBuf::from(arg);
+    if p.exists() {
+        return p;
+    }
+    let dir = cases_dir();
+    for cand in [dir.join(arg), dir.join(format!("{arg}.toml")), dir.join("regular").join(format!("{arg}.toml"))] {
+        if cand.is_file() {
+            return cand;
+        }
+    }
+    p
+}
+
+fn load(case: &str, set: &[String], resolution: Option<f64>, solver: SolverChoice) -> Result<Case, CaseError> {
+    let path = resolve_case(case);
+    let mut set = set.to_vec();
+    if let Some(r) = resolution {
+        match solver {
+            SolverChoice::Sph | SolverChoice::Coupled => set.push(format!("sph.resolution={r}")),
+            SolverChoice::Bem => set.push(format!("bem.nodes_per_wavelength={r}")),
+        }
+    }
+    Case::load(&path, &set)
+}
+
+/// Applies `--t-end`: snapshots after the new end are dropped (they would never be reached).
+fn with_t_end(mut case: Case, t_end: Option<f64>) -> Result<Case, CaseError> {
+    if let Some(t) = t_end {
+        case.output.t_end = t;
+        case.output.snapshots.retain(|&s| s <= t);
+        case.validate("--t-end")?;
+    }
+    Ok(case)
+}
+
+fn pool(threads: Option<usize>) -> Result<(rayon::ThreadPool, usize)> {
+    let n = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let p = rayon::ThreadPoolBuilder::new().num_threads(n).build().context("building the thread pool")?;
+    Ok((p, n))
+}
+
+/// Prints an error on one line and returns the bad-input status.
+fn bad_input(e: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(EXIT_BAD_INPUT)
+}
+
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The files a run writes; `--force` removes these and only these.
+const RUN_OUTPUTS: [&str; 4] = ["summary.json", "probes.csv", "energy.csv", "surface"];
+
+/// Checks that `out` can take a new run's outputs without touching anything
+/// first; returns the reason if not.
+fn check_out_dir(out: &Path, force: bool) -> Result<(), String> {
+    if out.exists() && !out.is_dir() {
+        return Err(format!("--out {}: is a file, not a directory", out.display()));
+    }
+    if out.is_dir() {
+        let taken: Vec<&str> = RUN_OUTPUTS.iter().copied().filter(|f| out.join(f).exists()).collect();
+        if !taken.is_empty() && !force {
+            return Err(format!(
+                "--out {}: holds a previous run ({}); choose another directory or pass --force to replace it",
+                out.display(),
+                taken.join(", ")
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn run(cli: Cli) -> Result<ExitCode> {
+    match cli.command {
+        Command::Run { case, solver, resolution, t_end, threads, set, out, force } => {
+            let case = match load(&case, &set, resolution, solver).and_then(|c| with_t_end(c, t_end)) {
+                Ok(c) => c,
+                Err(e) => return Ok(bad_input(e)),
+            };
+            if let Err(e) = check_out_dir(&out, force) {
+                return Ok(bad_input(e));
+            }
+            let scene_error = match solver {
+                SolverChoice::Sph if case.sph.is_none() => Some("the case has no [sph] section: add one to run it with --solver sph"),
+                SolverChoice::Sph if case.wavemaker.is_some() => Some("moving wave makers in the SPH are not built yet (issue 4); run a closed tank"),
+                SolverChoice::Bem => Some("the BEM-MEL solver is not built yet (issue 3)"),
+                SolverChoice::Coupled => Some("the coupled solver is not built yet (issue 5)"),
+                _ => None,
+            };
+            if let Some(why) = scene_error {
+                return Ok(bad_input(format!("--solver {}: {why}", solver.name())));
+            }
+            if out.is_dir() && force {
+                for f in RUN_OUTPUTS {
+                    let p = out.join(f);
+                    if p.is_dir() {
+                        std::fs::remove_dir_all(&p).with_context(|| format!("removing {}", p.display()))?;
+                    } else if p.exists() {
+                        std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
+                    }
+                }
+            }
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            let (pool, n) = pool(threads)?;
+            crate::report::run_one(&case, solver, n, &pool, &out, true)
+        }
+        Command::Check { case, solver, resolution, set, json, calibrate } => {
+            let case = match load(&case, &set, resolution, solver) {
+                Ok(c) => c,
+                Err(e) => return Ok(bad_input(e)),
+            };
+            if calibrate {
+                let (pool, n) = pool(None)?;
+                let costs = crate::report::calibrate(&pool, n)?;
+                eprintln!("calibration stored in {}", crate::report::calibration_path().display());
+                let _ = costs;
+            }
+            let costs = crate::report::load_calibration();
+            let which = match solver {
+                SolverChoice::Sph => tank::advice::Solver::Sph,
+                SolverChoice::Bem => tank::advice::Solver::Bem,
+                SolverChoice::Coupled => tank::advice::Solver::Coupled,
+            };
+            let advice = tank::advice::advise(&case, which, costs.as_ref());
+            if json {
+                println!("{}", serde_json::to_string_pretty(&advice)?);
+            } else {
+                print!("{}", crate::report::describe(&case, solver));
+                println!();
+                print!("{}", tank::advice::render_table(&advice));
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::List => {
+            for (name, desc) in crate::report::bundled_cases()? {
+                println!("{name:<24} {desc}");
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Report { which, out, threads, max_resolution, periods } => {
+            let (pool, n) = pool(threads)?;
+            match which {
+                ReportKind::StandingWave => {
+                    let out = out.unwrap_or_else(|| PathBuf::from("reports/standing-wave"));
+                    crate::report::standing_wave(&out, &pool, n, max_resolution, periods)?;
+                }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Bench { particles, steps, threads } => {
+            let (pool, n) = pool(threads)?;
+            crate::report::bench(particles, steps, &pool, n)?;
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}

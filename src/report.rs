@@ -1,0 +1,443 @@
+//! Running cases with a progress bar, describing them, the validation reports
+//! and the throughput benchmark.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use tank::case::{Case, InitialCondition};
+use tank::math::{Real, PI};
+use tank::output::{read_csv, write_atomic, Summary};
+use tank::theory;
+
+use crate::cli::{SolverChoice, EXIT_UNSTABLE};
+use crate::plot::{line_figure, Series};
+
+/// The bundled cases: (name relative to cases/, description).
+pub fn bundled_cases() -> Result<Vec<(String, String)>> {
+    let dir = crate::cli::cases_dir();
+    let mut files = Vec::new();
+    let mut stack = vec![dir.clone()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).with_context(|| format!("reading {}", d.display()))? {
+            let p = e?.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "toml") {
+                files.push(p);
+            }
+        }
+    }
+    files.sort();
+    let mut out = Vec::new();
+    for p in files {
+        let name = p.strip_prefix(&dir).unwrap_or(&p).with_extension("").display().to_string();
+        let desc = match Case::load(&p, &[]) {
+            Ok(c) => c.description,
+            Err(e) => format!("(invalid: {e})"),
+        };
+        out.push((name, desc));
+    }
+    Ok(out)
+}
+
+/// Derived quantities of a case, as `nwt check` prints them.
+pub fn describe(case: &Case, solver: SolverChoice) -> String {
+    let mut s = String::new();
+    let h = case.depth();
+    let g = case.gravity();
+    let ts = case.time_scale();
+    let _ = writeln!(s, "case {}: {}", case.name, case.description);
+    let _ = writeln!(s, "  tank: L = {} m, H = {} m, g = {} m/s^2 (L/H = {:.2})", case.tank.length, h, g, case.tank.length / h);
+    if let Some((l, a, w)) = case.characteristic_wave() {
+        let k = 2.0 * PI / l;
+        let _ = writeln!(s, "  wave: lambda = {l:.4} m (lambda/H = {:.3}), A = {a:.5} m, kH = {:.3}, T = {:.4} s (T sqrt(g/H) = {:.3})", l / h, k * h, 2.0 * PI / w, 2.0 * PI / w / ts);
+    }
+    let _ = writeln!(s, "  t_end = {} s (t sqrt(g/H) = {:.2}), output every {} s", case.output.t_end, case.output.t_end / ts, case.output.interval);
+    if matches!(solver, SolverChoice::Sph | SolverChoice::Coupled) {
+        if let Some(sp) = &case.sph {
+            let dx = sp.dx(h);
+            let c0 = sp.c0_factor * (g * h).sqrt();
+            let hk = sp.h_over_dx * dx;
+            let dt = case.sph_dt().unwrap_or(Real::NAN);
+            let n = (case.tank.length / dx).round() * (h / dx).round();
+            let steps = (case.output.t_end / dt).ceil();
+            let nu = theory::sph_viscosity(sp.alpha, c0, hk);
+            let _ = writeln!(s, "  sph: H/dx = {}, dx = {dx:.5} m, h/dx = {:.4}, particles = {n}, c0 = {c0:.3} m/s, dt = {dt:.4e} s, steps = {steps}", sp.resolution, sp.h_over_dx);
+            let _ = writeln!(s, "       alpha = {}, nu = alpha c0 h/8 = {nu:.3e} m^2/s (eq. 6), delta = {}, eps_X = {}", sp.alpha, sp.delta, sp.xsph);
+            if let Some((l, a, w)) = case.characteristic_wave() {
+                let k = 2.0 * PI / l;
+                let beta = theory::lighthill_beta(nu, k);
+                let _ = writeln!(s, "       lambda/dx = {:.1}, A/dx = {:.2}, beta = 4 nu k^2 = {beta:.4e} 1/s (beta sqrt(H/g) = {:.4}), beta T = {:.3e}", l / dx, a / dx, beta * ts, beta * 2.0 * PI / w);
+            }
+            let lim = tank::case::sph_time_step_limit(sp, h, g);
+            let _ = writeln!(s, "       stability limit: dt <= {:.4e} s ({})", lim.dt, lim.reason);
+        }
+    }
+    s
+}
+
+/// Runs one case with the chosen solver into `out` (which exists), with a
+/// progress bar on a terminal, and prints the closing paragraph.
+pub fn run_one(case: &Case, solver: SolverChoice, threads: usize, pool: &rayon::ThreadPool, out: &Path, verbose: bool) -> Result<ExitCode> {
+    let summary = match solver {
+        SolverChoice::Sph => {
+            let bar = indicatif::ProgressBar::new(1000);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% t = {msg} ETA {eta}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            let t_end = case.output.t_end;
+            let b = bar.clone();
+            let opts = sph::run::RunOptions {
+                threads,
+                progress: Some(Box::new(move |t| {
+                    b.set_position((1000.0 * t / t_end) as u64);
+                    b.set_message(format!("{t:.3} s"));
+                })),
+                ..Default::default()
+            };
+            let r = pool.install(|| sph::run::run_case(case, &opts, out));
+            bar.finish_and_clear();
+            r.with_context(|| format!("running {} with the SPH", case.name))?
+        }
+        SolverChoice::Bem | SolverChoice::Coupled => anyhow::bail!("--solver {solver:?} is not built yet"),
+    };
+    if verbose {
+        println!("{}", closing_paragraph(&summary, out));
+    }
+    if summary.status.starts_with("stopped") && summary.status.contains("unstable") {
+        eprintln!("error: {}", summary.status);
+        return Ok(ExitCode::from(EXIT_UNSTABLE));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn closing_paragraph(s: &Summary, out: &Path) -> String {
+    let get = |k: &str| s.extra.get(k).and_then(|v| v.as_f64()).unwrap_or(Real::NAN);
+    let what = match (s.particles, s.nodes) {
+        (Some(p), _) => format!("{p} particles"),
+        (_, Some(n)) => format!("{n} nodes"),
+        _ => String::new(),
+    };
+    format!(
+        "{} ({}, {what}, resolution {}): {} at t = {:.4} s after {} steps of {:.4e} s in {:.2} s wall time on {} threads; \
+         {:.3} us per particle-step; mass drift {:.2e}, energy change {:.3e}. Outputs in {}.",
+        s.case,
+        s.solver,
+        s.resolution,
+        s.status,
+        s.t_end,
+        s.steps,
+        s.dt,
+        s.wall_time,
+        s.threads,
+        get("us_per_particle_step"),
+        get("mass_drift"),
+        get("energy_change"),
+        out.display()
+    )
+}
+
+/// Fits the decay rate beta of the period-averaged kinetic energy: the mean of
+/// E_kin over each half period (the period of E_kin) against the window's centre,
+/// ln(mean) fitted by least squares; returns (beta, intercept).
+pub fn fit_decay(t: &[Real], e: &[Real], half_period: Real) -> Option<(Real, Real)> {
+    let t0 = *t.first()?;
+    let t1 = *t.last()?;
+    let mut xs = Vec::new();
+    let mut ys = Vec::new();
+    let mut a = t0;
+    while a + half_period <= t1 + 1e-12 {
+        let b = a + half_period;
+        // Trapezoid mean over [a, b] with linear interpolation at the ends.
+        let sig = tank::metrics::Signal::new(t.to_vec(), e.to_vec());
+        let n = 200;
+        let mean = (0..=n).map(|i| {
+            let w = if i == 0 || i == n { 0.5 } else { 1.0 };
+            w * sig.at(a + (b - a) * i as Real / n as Real)
+        }).sum::<Real>() / n as Real;
+        if mean > 0.0 {
+            xs.push(0.5 * (a + b));
+            ys.push(mean.ln());
+        }
+        a = b;
+    }
+    if xs.len() < 2 {
+        return None;
+    }
+    let n = xs.len() as Real;
+    let mx = xs.iter().sum::<Real>() / n;
+    let my = ys.iter().sum::<Real>() / n;
+    let sxy: Real = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: Real = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+    let slope = sxy / sxx;
+    Some((-slope, my - slope * mx))
+}
+
+/// Mean period of a signal from its upward zero crossings (linear interpolation).
+pub fn mean_period(t: &[Real], f: &[Real]) -> Option<Real> {
+    let mean = f.iter().sum::<Real>() / f.len() as Real;
+    let mut ups = Vec::new();
+    for i in 1..f.len() {
+        let (a, b) = (f[i - 1] - mean, f[i] - mean);
+        if a < 0.0 && b >= 0.0 {
+            ups.push(t[i - 1] + (t[i] - t[i - 1]) * (-a) / (b - a));
+        }
+    }
+    if ups.len() < 2 {
+        return None;
+    }
+    Some((ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as Real)
+}
+
+/// One standing-wave run of the report.
+struct StandingRun {
+    label: String,
+    resolution: u32,
+    a_over_dx: Real,
+    beta_theory: Real,
+    beta_fit: Real,
+    period: Real,
+    summary: Summary,
+    t: Vec<Real>,
+    e: Vec<Real>,
+    e0: Real,
+}
+
+/// The standing-wave case at a given H/dx and A/dx.
+pub fn standing_wave_case(resolution: u32, a_over_dx: Real, periods: Real, overrides: &[String]) -> Result<Case> {
+    let path = crate::cli::cases_dir().join("standing_wave.toml");
+    let dx = 1.0 / resolution as Real;
+    let omega = theory::omega_from_wavelength(1.0, 1.0, 9.81);
+    let t_end = periods * 2.0 * PI / omega;
+    let mut set = vec![
+        format!("sph.resolution={resolution}"),
+        format!("initial.standing_wave.amplitude={}", a_over_dx * dx),
+        format!("output.t_end={t_end}"),
+        "output.snapshots=[]".to_owned(),
+    ];
+    set.extend_from_slice(overrides);
+    Ok(Case::load(&path, &set)?)
+}
+
+fn run_standing(case: &Case, label: &str, a_over_dx: Real, out: &Path, pool: &rayon::ThreadPool, threads: usize) -> Result<StandingRun> {
+    std::fs::create_dir_all(out)?;
+    let opts = sph::run::RunOptions { threads, ..Default::default() };
+    eprintln!("  running {label} ...");
+    let summary = pool.install(|| sph::run::run_case(case, &opts, out))?;
+    let (_, cols) = read_csv(&out.join("energy.csv"))?;
+    let (t, e) = (cols[0].clone(), cols[1].clone());
+    let (_, pc) = read_csv(&out.join("probes.csv"))?;
+    let sp = case.sph.as_ref().context("sph")?;
+    let dx = sp.dx(1.0);
+    let c0 = sp.c0_factor * (case.gravity()).sqrt();
+    let nu = theory::sph_viscosity(sp.alpha, c0, sp.h_over_dx * dx);
+    let k = 2.0 * PI;
+    let omega = theory::omega_from_wavelength(1.0, 1.0, case.gravity());
+    let half = PI / omega;
+    let (beta_fit, _) = fit_decay(&t, &e, half).unwrap_or((Real::NAN, 0.0));
+    let period = mean_period(&pc[0], &pc[1]).unwrap_or(Real::NAN);
+    Ok(StandingRun {
+        label: label.to_owned(),
+        resolution: sp.resolution as u32,
+        a_over_dx,
+        beta_theory: theory::lighthill_beta(nu, k),
+        beta_fit,
+        period,
+        summary,
+        e0: e[0],
+        t,
+        e,
+    })
+}
+
+/// `nwt report standing-wave`: the paper's Figs. 2 and 3 redone.
+pub fn standing_wave(out: &Path, pool: &rayon::ThreadPool, threads: usize, max_resolution: u32, periods: Real) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let runs_dir = out.join("runs");
+    let g: Real = 9.81;
+    let ts = (1.0 / g).sqrt();
+    let omega = theory::omega_from_wavelength(1.0, 1.0, g);
+    let started = Instant::now();
+    let mut fig2 = Vec::new();
+    for &a in &[0.5, 1.0, 4.0] {
+        let case = standing_wave_case(120, a, periods, &[])?;
+        let label = format!("H/dx=120, A/dx={a}");
+        fig2.push(run_standing(&case, &label, a, &runs_dir.join(format!("fig2_A{a}")), pool, threads)?);
+    }
+    let mut fig3 = Vec::new();
+    for &r in &[60u32, 120, 240, 480] {
+        if r > max_resolution {
+            continue;
+        }
+        let a = r as Real / 30.0; // A = H/30
+        if r == 120 {
+            // The same run as Fig. 2's A/dx = 4.
+            let case = standing_wave_case(120, 4.0, periods, &[])?;
+            let label = format!("H/dx=120, A/dx={a}");
+            fig3.push(run_standing(&case, &label, a, &runs_dir.join("fig3_H120"), pool, threads)?);
+            continue;
+        }
+        let case = standing_wave_case(r, a, periods, &[])?;
+        let label = format!("H/dx={r}, A/dx={a}");
+        fig3.push(run_standing(&case, &label, a, &runs_dir.join(format!("fig3_H{r}")), pool, threads)?);
+    }
+    // Figures: E_kin/E_0 against t sqrt(g/H), SPH solid, Lighthill dashed.
+    let lighthill = |beta: Real, t: &[Real]| -> Vec<(Real, Real)> { t.iter().map(|&t| (t / ts, (-beta * t).exp() * 0.5 * (1.0 + (2.0 * omega * t).cos()))).collect() };
+    let figure = |runs: &[StandingRun], name: &str, title: &str| -> Result<()> {
+        let mut series = Vec::new();
+        for (i, r) in runs.iter().enumerate() {
+            series.push(Series { label: format!("SPH {}", r.label), points: r.t.iter().zip(&r.e).map(|(&t, &e)| (t / ts, e / r.e0)).collect(), colour: i, dashed: false });
+        }
+        let mut seen = Vec::new();
+        for (i, r) in runs.iter().enumerate() {
+            if seen.iter().any(|b: &Real| (b - r.beta_theory).abs() < 1e-9) {
+                continue;
+            }
+            seen.push(r.beta_theory);
+            series.push(Series { label: format!("eq. (9), beta = {:.4}", r.beta_theory * ts), points: lighthill(r.beta_theory, &r.t), colour: if runs.len() == 3 { 5 } else { i }, dashed: true });
+        }
+        line_figure(&out.join(name), title, "t sqrt(g/H)", "E_kin / E_kin(0)", &series, false)
+    };
+    figure(&fig2, "fig2_kinetic_energy_amplitude", "Standing wave, H/dx = 120, alpha = 0.05 (paper Fig. 2)")?;
+    figure(&fig3, "fig3_kinetic_energy_resolution", "Standing wave, A = H/30, alpha = 0.05 (paper Fig. 3)")?;
+    // CSV of the energy histories (every 4th sample) and the summary table.
+    let mut csv = String::from("run,H_dx,A_dx,t_nd,E_kin_over_E0,E_lighthill_over_E0\n");
+    for r in fig2.iter().chain(fig3.iter()) {
+        for (i, (&t, &e)) in r.t.iter().zip(&r.e).enumerate() {
+            if i % 4 != 0 {
+                continue;
+            }
+            let el = (-r.beta_theory * t).exp() * 0.5 * (1.0 + (2.0 * omega * t).cos());
+            let _ = writeln!(csv, "{},{},{},{:.5},{:.6e},{:.6e}", r.label.replace(", ", " "), r.resolution, r.a_over_dx, t / ts, e / r.e0, el);
+        }
+    }
+    write_atomic(&out.join("kinetic_energy.csv"), csv.as_bytes())?;
+    let mut table = String::from("figure,H_dx,A_dx,particles,steps,wall_time_s,threads,beta_theory,beta_fit,beta_ratio,period_sph,period_linear,period_error\n");
+    let t_lin = 2.0 * PI / omega;
+    let mut md = String::new();
+    let _ = writeln!(md, "# Standing wave: numerical damping against Lighthill (paper Section 3.1, Figs. 2-3)\n");
+    let _ = writeln!(md, "Made by `nwt report standing-wave --max-resolution {max_resolution} --periods {periods}` on {threads} threads in {:.0} s wall time.", started.elapsed().as_secs_f64());
+    let _ = writeln!(md, "Square tank L = H = lambda = 1 m, alpha = 0.05, c0 = 10 sqrt(gH), h/dx = 4/3, delta = 0.1, eps_X = 0.25, CFL 3.5, RK4.");
+    let _ = writeln!(md, "beta is in units of sqrt(g/H). Fitted beta: least squares on ln of the kinetic energy averaged over each half period (the period of E_kin), over {periods} wave periods.");
+    let _ = writeln!(md, "Theory: beta = 4 nu k^2 with nu = alpha c0 h/8 (eqs. 6 and 9). Period: mean of the upward zero crossings of eta at x = L/2 against linear theory T = {:.4} s.\n", t_lin);
+    let _ = writeln!(md, "| figure | H/dx | A/dx | particles | steps | wall time (s) | beta theory | beta fitted | fitted/theory | period error |");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
+    for (fig, runs) in [("2", &fig2), ("3", &fig3)] {
+        for r in runs.iter() {
+            let bt = r.beta_theory * ts;
+            let bf = r.beta_fit * ts;
+            let pe = (r.period - t_lin) / t_lin;
+            let _ = writeln!(table, "{fig},{},{},{},{},{:.2},{},{bt:.5},{bf:.5},{:.4},{:.5},{:.5},{pe:.5}", r.resolution, r.a_over_dx, r.summary.particles.unwrap_or(0), r.summary.steps, r.summary.wall_time, r.summary.threads, bf / bt, r.period, t_lin);
+            let _ = writeln!(md, "| {fig} | {} | {} | {} | {} | {:.1} | {bt:.4} | {bf:.4} | {:.3} | {:+.2}% |", r.resolution, r.a_over_dx, r.summary.particles.unwrap_or(0), r.summary.steps, r.summary.wall_time, bf / bt, 100.0 * pe);
+        }
+    }
+    if max_resolution < 480 {
+        let _ = writeln!(md, "\nH/dx = 480 (the paper's beta = 0.0274) was left out of this run (`--max-resolution {max_resolution}`): at the measured cost it would take about 8 times the H/dx = 240 run.");
+    }
+    let _ = writeln!(md, "\nThe paper's finding: eq. (9) is followed for A/dx > 2; A/dx = 0.5 and 1 damp faster (Fig. 2).\n");
+    let _ = writeln!(md, "![Fig. 2](fig2_kinetic_energy_amplitude.png)\n\n![Fig. 3](fig3_kinetic_energy_resolution.png)");
+    write_atomic(&out.join("beta.csv"), table.as_bytes())?;
+    write_atomic(&out.join("README.md"), md.as_bytes())?;
+    println!("{md}");
+    Ok(())
+}
+
+/// Where `nwt check --calibrate` stores the measured costs: `$NWT_CALIBRATION`,
+/// or `~/.cache/nwt/calibration.json`.
+pub fn calibration_path() -> std::path::PathBuf {
+    if let Some(p) = std::env::var_os("NWT_CALIBRATION") {
+        return p.into();
+    }
+    let home = std::env::var_os("HOME").map_or_else(|| std::path::PathBuf::from("."), std::path::PathBuf::from);
+    home.join(".cache").join("nwt").join("calibration.json")
+}
+
+/// The stored calibration, if any (unknown figures are stored as -1).
+pub fn load_calibration() -> Option<tank::advice::Costs> {
+    let text = std::fs::read_to_string(calibration_path()).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+/// Measures the SPH's cost per particle-step on this machine (a still-water
+/// tank of 20,000 particles, 5 RK4 steps) and stores it. The BEM terms stay
+/// unknown (-1) until the BEM solver is built.
+pub fn calibrate(pool: &rayon::ThreadPool, threads: usize) -> Result<tank::advice::Costs> {
+    let (us, bytes) = measure_sph(20_000, 5, pool)?;
+    let mut c = tank::advice::Costs::unknown();
+    c.us_per_particle_step = us;
+    c.bytes_per_particle = bytes;
+    c.us_per_bem_step_per_node2 = -1.0;
+    c.us_per_bem_step_per_node3 = -1.0;
+    c.bytes_per_bem_node2 = -1.0;
+    c.threads = threads;
+    let path = calibration_path();
+    if let Some(d) = path.parent() {
+        std::fs::create_dir_all(d)?;
+    }
+    write_atomic(&path, serde_json::to_string_pretty(&c)?.as_bytes())?;
+    Ok(c)
+}
+
+/// (us per particle per RK4 step, bytes per particle) of a still-water tank.
+fn measure_sph(particles: usize, steps: u64, pool: &rayon::ThreadPool) -> Result<(Real, Real)> {
+    let res = (particles as Real / 4.0).sqrt().round().max(8.0);
+    let text = format!("[tank]\ndepth = 1.0\nlength = 4.0\n[sph]\nresolution = {res}\n[output]\nt_end = 1.0\ninterval = 1.0\n");
+    let case = Case::parse(&text, "calibration", &[])?;
+    let mut solver = sph::Solver::from_case(&case)?;
+    let n = solver.particles();
+    let el = pool.install(|| {
+        solver.step();
+        let t0 = Instant::now();
+        for _ in 0..steps {
+            solver.step();
+        }
+        t0.elapsed().as_secs_f64()
+    });
+    // State, RK4 copies (3 states and one rate array), the neighbour list (~65
+    // 4-byte indices) and the per-point scratch: about 0.55 kB per particle.
+    let bytes = 3.0 * 40.0 + 40.0 + 65.0 * 4.0 + 120.0;
+    Ok((1e6 * el / (steps as Real * n as Real), bytes))
+}
+
+/// `nwt bench`: microseconds per fluid particle per RK4 step on still water in a
+/// closed tank of about `particles` particles (H/dx = 100, L chosen to fit).
+pub fn bench(particles: usize, steps: u64, pool: &rayon::ThreadPool, threads: usize) -> Result<()> {
+    let res = 100.0;
+    let length = ((particles as Real / (res * res)).round()).max(1.0);
+    let text = format!(
+        "name = \"bench\"\n[tank]\ndepth = 1.0\nlength = {length}\n[sph]\nresolution = {res}\n[output]\nt_end = 1.0\ninterval = 1.0\n"
+    );
+    let case = Case::parse(&text, "bench", &[])?;
+    case.validate("bench")?;
+    let mut solver = sph::Solver::from_case(&case)?;
+    let n = solver.particles();
+    pool.install(|| -> Result<()> {
+        for _ in 0..2 {
+            solver.step();
+        }
+        let t0 = Instant::now();
+        for _ in 0..steps {
+            solver.step();
+        }
+        let el = t0.elapsed().as_secs_f64();
+        let per = 1e6 * el / (steps as Real * n as Real);
+        println!(
+            "nwt bench: {n} fluid particles, {} ghosts, {:.1} neighbours per particle (with skin), {steps} RK4 steps, {threads} threads: \
+             {:.3} s; {per:.3} us per particle per RK4 step, {:.3} us per particle per force evaluation; {} neighbour-list builds",
+            solver.eval.ghosts.len(),
+            0.0,
+            el,
+            per / 4.0,
+            solver.eval.list_builds
+        );
+        Ok(())
+    })?;
+    if let Some(InitialCondition::StandingWave(_)) = &case.initial {
+        unreachable!();
+    }
+    Ok(())
+}
