@@ -142,7 +142,11 @@ pub fn resolve_case(arg: &str) -> PathBuf {
         return p;
     }
     let dir = cases_dir();
-    for cand in [dir.join(arg), dir.join(format!("{arg}.toml")), dir.join("regular").join(format!("{arg}.toml"))] {
+    for cand in [
+        dir.join(arg),
+        dir.join(format!("{arg}.toml")),
+        dir.join("regular").join(format!("{arg}.toml")),
+    ] {
         if cand.is_file() {
             return cand;
         }
@@ -150,7 +154,12 @@ pub fn resolve_case(arg: &str) -> PathBuf {
     p
 }
 
-fn load(case: &str, set: &[String], resolution: Option<f64>, solver: SolverChoice) -> Result<Case, CaseError> {
+fn load(
+    case: &str,
+    set: &[String],
+    resolution: Option<f64>,
+    solver: SolverChoice,
+) -> Result<Case, CaseError> {
     let path = resolve_case(case);
     let mut set = set.to_vec();
     if let Some(r) = resolution {
@@ -174,7 +183,10 @@ fn with_t_end(mut case: Case, t_end: Option<f64>) -> Result<Case, CaseError> {
 
 fn pool(threads: Option<usize>) -> Result<(rayon::ThreadPool, usize)> {
     let n = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let p = rayon::ThreadPoolBuilder::new().num_threads(n).build().context("building the thread pool")?;
+    let p = rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .context("building the thread pool")?;
     Ok((p, n))
 }
 
@@ -202,10 +214,17 @@ const RUN_OUTPUTS: [&str; 4] = ["summary.json", "probes.csv", "energy.csv", "sur
 /// first; returns the reason if not.
 fn check_out_dir(out: &Path, force: bool) -> Result<(), String> {
     if out.exists() && !out.is_dir() {
-        return Err(format!("--out {}: is a file, not a directory", out.display()));
+        return Err(format!(
+            "--out {}: is a file, not a directory",
+            out.display()
+        ));
     }
     if out.is_dir() {
-        let taken: Vec<&str> = RUN_OUTPUTS.iter().copied().filter(|f| out.join(f).exists()).collect();
+        let taken: Vec<&str> = RUN_OUTPUTS
+            .iter()
+            .copied()
+            .filter(|f| out.join(f).exists())
+            .collect();
         if !taken.is_empty() && !force {
             return Err(format!(
                 "--out {}: holds a previous run ({}); choose another directory or pass --force to replace it",
@@ -219,17 +238,31 @@ fn check_out_dir(out: &Path, force: bool) -> Result<(), String> {
 
 fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
-        Command::Run { case, solver, resolution, t_end, threads, set, out, force } => {
-            let case = match load(&case, &set, resolution, solver).and_then(|c| with_t_end(c, t_end)) {
-                Ok(c) => c,
-                Err(e) => return Ok(bad_input(e)),
-            };
+        Command::Run {
+            case,
+            solver,
+            resolution,
+            t_end,
+            threads,
+            set,
+            out,
+            force,
+        } => {
+            let case =
+                match load(&case, &set, resolution, solver).and_then(|c| with_t_end(c, t_end)) {
+                    Ok(c) => c,
+                    Err(e) => return Ok(bad_input(e)),
+                };
             if let Err(e) = check_out_dir(&out, force) {
                 return Ok(bad_input(e));
             }
             let scene_error = match solver {
-                SolverChoice::Sph if case.sph.is_none() => Some("the case has no [sph] section: add one to run it with --solver sph"),
-                SolverChoice::Sph if case.wavemaker.is_some() => Some("moving wave makers in the SPH are not built yet (issue 4); run a closed tank"),
+                SolverChoice::Sph if case.sph.is_none() => {
+                    Some("the case has no [sph] section: add one to run it with --solver sph")
+                }
+                SolverChoice::Sph if case.wavemaker.is_some() => Some(
+                    "moving wave makers in the SPH are not built yet (issue 4); run a closed tank",
+                ),
                 SolverChoice::Bem => Some("the BEM-MEL solver is not built yet (issue 3)"),
                 SolverChoice::Coupled => Some("the coupled solver is not built yet (issue 5)"),
                 _ => None,
@@ -241,9 +274,11 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 for f in RUN_OUTPUTS {
                     let p = out.join(f);
                     if p.is_dir() {
-                        std::fs::remove_dir_all(&p).with_context(|| format!("removing {}", p.display()))?;
+                        std::fs::remove_dir_all(&p)
+                            .with_context(|| format!("removing {}", p.display()))?;
                     } else if p.exists() {
-                        std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
+                        std::fs::remove_file(&p)
+                            .with_context(|| format!("removing {}", p.display()))?;
                     }
                 }
             }
@@ -251,7 +286,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let (pool, n) = pool(threads)?;
             crate::report::run_one(&case, solver, n, &pool, &out, true)
         }
-        Command::Check { case, solver, resolution, set, json, calibrate } => {
+        Command::Check {
+            case,
+            solver,
+            resolution,
+            set,
+            json,
+            calibrate,
+        } => {
             let case = match load(&case, &set, resolution, solver) {
                 Ok(c) => c,
                 Err(e) => return Ok(bad_input(e)),
@@ -259,7 +301,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
             if calibrate {
                 let (pool, n) = pool(None)?;
                 let costs = crate::report::calibrate(&pool, n)?;
-                eprintln!("calibration stored in {}", crate::report::calibration_path().display());
+                eprintln!(
+                    "calibration stored in {}",
+                    crate::report::calibration_path().display()
+                );
                 let _ = costs;
             }
             let costs = crate::report::load_calibration();
@@ -284,7 +329,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             Ok(ExitCode::SUCCESS)
         }
-        Command::Report { which, out, threads, max_resolution, periods } => {
+        Command::Report {
+            which,
+            out,
+            threads,
+            max_resolution,
+            periods,
+        } => {
             let (pool, n) = pool(threads)?;
             match which {
                 ReportKind::StandingWave => {
@@ -294,7 +345,11 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             Ok(ExitCode::SUCCESS)
         }
-        Command::Bench { particles, steps, threads } => {
+        Command::Bench {
+            particles,
+            steps,
+            threads,
+        } => {
             let (pool, n) = pool(threads)?;
             crate::report::bench(particles, steps, &pool, n)?;
             Ok(ExitCode::SUCCESS)

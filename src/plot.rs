@@ -39,7 +39,14 @@ const PALETTE: [RGBColor; 6] = [
 ];
 
 /// A line figure written to `<base>.png` and `<base>.svg`.
-pub fn line_figure(base: &Path, title: &str, xlabel: &str, ylabel: &str, series: &[Series], log_y: bool) -> Result<()> {
+pub fn line_figure(
+    base: &Path,
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+    series: &[Series],
+    log_y: bool,
+) -> Result<()> {
     register_font();
     let png = base.with_extension("png");
     let svg = base.with_extension("svg");
@@ -54,14 +61,26 @@ pub fn line_figure(base: &Path, title: &str, xlabel: &str, ylabel: &str, series:
     Ok(())
 }
 
-fn draw<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, title: &str, xlabel: &str, ylabel: &str, series: &[Series], log_y: bool) -> Result<()>
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+    series: &[Series],
+    log_y: bool,
+) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     let err = |e: &dyn std::fmt::Display| anyhow!("drawing {title}: {e}");
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let pts = series.iter().flat_map(|s| s.points.iter());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for &(x, y) in pts {
         if !(x.is_finite() && y.is_finite()) || (log_y && y <= 0.0) {
             continue;
@@ -71,22 +90,41 @@ where
         y0 = y0.min(y);
         y1 = y1.max(y);
     }
-    if !(x0 < x1) {
+    if x0.partial_cmp(&x1) != Some(std::cmp::Ordering::Less) {
         x1 = x0 + 1.0;
     }
-    if !(y0 < y1) {
+    if y0.partial_cmp(&y1) != Some(std::cmp::Ordering::Less) {
         y1 = y0 + 1.0;
     }
     let mut builder = ChartBuilder::on(&root);
-    builder.caption(title, ("sans-serif", 22)).margin(12).x_label_area_size(45).y_label_area_size(70);
+    builder
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(70);
     macro_rules! body {
         ($chart:expr) => {{
             let mut chart = $chart;
-            chart.configure_mesh().x_desc(xlabel).y_desc(ylabel).label_style(("sans-serif", 15)).draw().map_err(|e| err(&e))?;
+            chart
+                .configure_mesh()
+                .x_desc(xlabel)
+                .y_desc(ylabel)
+                .label_style(("sans-serif", 15))
+                .draw()
+                .map_err(|e| err(&e))?;
             for s in series {
                 let c = PALETTE[s.colour % PALETTE.len()];
-                let style = ShapeStyle { color: c.to_rgba(), filled: false, stroke_width: 2 };
-                let data: Vec<(f64, f64)> = s.points.iter().copied().filter(|&(x, y)| x.is_finite() && y.is_finite() && (!log_y || y > 0.0)).collect();
+                let style = ShapeStyle {
+                    color: c.to_rgba(),
+                    filled: false,
+                    stroke_width: 2,
+                };
+                let data: Vec<(f64, f64)> = s
+                    .points
+                    .iter()
+                    .copied()
+                    .filter(|&(x, y)| x.is_finite() && y.is_finite() && (!log_y || y > 0.0))
+                    .collect();
                 if s.dashed {
                     chart
                         .draw_series(DashedLineSeries::new(data, 8, 5, style))
@@ -112,10 +150,14 @@ where
         }};
     }
     if log_y {
-        body!(builder.build_cartesian_2d(x0..x1, (y0 * 0.9..y1 * 1.1).log_scale()).map_err(|e| err(&e))?);
+        body!(builder
+            .build_cartesian_2d(x0..x1, (y0 * 0.9..y1 * 1.1).log_scale())
+            .map_err(|e| err(&e))?);
     } else {
         let pad = 0.05 * (y1 - y0);
-        body!(builder.build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad)).map_err(|e| err(&e))?);
+        body!(builder
+            .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
+            .map_err(|e| err(&e))?);
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())

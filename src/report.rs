@@ -33,7 +33,12 @@ pub fn bundled_cases() -> Result<Vec<(String, String)>> {
     files.sort();
     let mut out = Vec::new();
     for p in files {
-        let name = p.strip_prefix(&dir).unwrap_or(&p).with_extension("").display().to_string();
+        let name = p
+            .strip_prefix(&dir)
+            .unwrap_or(&p)
+            .with_extension("")
+            .display()
+            .to_string();
         let desc = match Case::load(&p, &[]) {
             Ok(c) => c.description,
             Err(e) => format!("(invalid: {e})"),
@@ -50,12 +55,25 @@ pub fn describe(case: &Case, solver: SolverChoice) -> String {
     let g = case.gravity();
     let ts = case.time_scale();
     let _ = writeln!(s, "case {}: {}", case.name, case.description);
-    let _ = writeln!(s, "  tank: L = {} m, H = {} m, g = {} m/s^2 (L/H = {:.2})", case.tank.length, h, g, case.tank.length / h);
+    let _ = writeln!(
+        s,
+        "  tank: L = {} m, H = {} m, g = {} m/s^2 (L/H = {:.2})",
+        case.tank.length,
+        h,
+        g,
+        case.tank.length / h
+    );
     if let Some((l, a, w)) = case.characteristic_wave() {
         let k = 2.0 * PI / l;
         let _ = writeln!(s, "  wave: lambda = {l:.4} m (lambda/H = {:.3}), A = {a:.5} m, kH = {:.3}, T = {:.4} s (T sqrt(g/H) = {:.3})", l / h, k * h, 2.0 * PI / w, 2.0 * PI / w / ts);
     }
-    let _ = writeln!(s, "  t_end = {} s (t sqrt(g/H) = {:.2}), output every {} s", case.output.t_end, case.output.t_end / ts, case.output.interval);
+    let _ = writeln!(
+        s,
+        "  t_end = {} s (t sqrt(g/H) = {:.2}), output every {} s",
+        case.output.t_end,
+        case.output.t_end / ts,
+        case.output.interval
+    );
     if matches!(solver, SolverChoice::Sph | SolverChoice::Coupled) {
         if let Some(sp) = &case.sph {
             let dx = sp.dx(h);
@@ -73,7 +91,11 @@ pub fn describe(case: &Case, solver: SolverChoice) -> String {
                 let _ = writeln!(s, "       lambda/dx = {:.1}, A/dx = {:.2}, beta = 4 nu k^2 = {beta:.4e} 1/s (beta sqrt(H/g) = {:.4}), beta T = {:.3e}", l / dx, a / dx, beta * ts, beta * 2.0 * PI / w);
             }
             let lim = tank::case::sph_time_step_limit(sp, h, g);
-            let _ = writeln!(s, "       stability limit: dt <= {:.4e} s ({})", lim.dt, lim.reason);
+            let _ = writeln!(
+                s,
+                "       stability limit: dt <= {:.4e} s ({})",
+                lim.dt, lim.reason
+            );
         }
     }
     s
@@ -81,13 +103,22 @@ pub fn describe(case: &Case, solver: SolverChoice) -> String {
 
 /// Runs one case with the chosen solver into `out` (which exists), with a
 /// progress bar on a terminal, and prints the closing paragraph.
-pub fn run_one(case: &Case, solver: SolverChoice, threads: usize, pool: &rayon::ThreadPool, out: &Path, verbose: bool) -> Result<ExitCode> {
+pub fn run_one(
+    case: &Case,
+    solver: SolverChoice,
+    threads: usize,
+    pool: &rayon::ThreadPool,
+    out: &Path,
+    verbose: bool,
+) -> Result<ExitCode> {
     let summary = match solver {
         SolverChoice::Sph => {
             let bar = indicatif::ProgressBar::new(1000);
             bar.set_style(
-                indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% t = {msg} ETA {eta}")
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+                indicatif::ProgressStyle::with_template(
+                    "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% t = {msg} ETA {eta}",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
             let t_end = case.output.t_end;
             let b = bar.clone();
@@ -103,7 +134,9 @@ pub fn run_one(case: &Case, solver: SolverChoice, threads: usize, pool: &rayon::
             bar.finish_and_clear();
             r.with_context(|| format!("running {} with the SPH", case.name))?
         }
-        SolverChoice::Bem | SolverChoice::Coupled => anyhow::bail!("--solver {solver:?} is not built yet"),
+        SolverChoice::Bem | SolverChoice::Coupled => {
+            anyhow::bail!("--solver {solver:?} is not built yet")
+        }
     };
     if verbose {
         println!("{}", closing_paragraph(&summary, out));
@@ -155,10 +188,13 @@ pub fn fit_decay(t: &[Real], e: &[Real], half_period: Real) -> Option<(Real, Rea
         // Trapezoid mean over [a, b] with linear interpolation at the ends.
         let sig = tank::metrics::Signal::new(t.to_vec(), e.to_vec());
         let n = 200;
-        let mean = (0..=n).map(|i| {
-            let w = if i == 0 || i == n { 0.5 } else { 1.0 };
-            w * sig.at(a + (b - a) * i as Real / n as Real)
-        }).sum::<Real>() / n as Real;
+        let mean = (0..=n)
+            .map(|i| {
+                let w = if i == 0 || i == n { 0.5 } else { 1.0 };
+                w * sig.at(a + (b - a) * i as Real / n as Real)
+            })
+            .sum::<Real>()
+            / n as Real;
         if mean > 0.0 {
             xs.push(0.5 * (a + b));
             ys.push(mean.ln());
@@ -208,7 +244,12 @@ struct StandingRun {
 }
 
 /// The standing-wave case at a given H/dx and A/dx.
-pub fn standing_wave_case(resolution: u32, a_over_dx: Real, periods: Real, overrides: &[String]) -> Result<Case> {
+pub fn standing_wave_case(
+    resolution: u32,
+    a_over_dx: Real,
+    periods: Real,
+    overrides: &[String],
+) -> Result<Case> {
     let path = crate::cli::cases_dir().join("standing_wave.toml");
     let dx = 1.0 / resolution as Real;
     let omega = theory::omega_from_wavelength(1.0, 1.0, 9.81);
@@ -223,9 +264,19 @@ pub fn standing_wave_case(resolution: u32, a_over_dx: Real, periods: Real, overr
     Ok(Case::load(&path, &set)?)
 }
 
-fn run_standing(case: &Case, label: &str, a_over_dx: Real, out: &Path, pool: &rayon::ThreadPool, threads: usize) -> Result<StandingRun> {
+fn run_standing(
+    case: &Case,
+    label: &str,
+    a_over_dx: Real,
+    out: &Path,
+    pool: &rayon::ThreadPool,
+    threads: usize,
+) -> Result<StandingRun> {
     std::fs::create_dir_all(out)?;
-    let opts = sph::run::RunOptions { threads, ..Default::default() };
+    let opts = sph::run::RunOptions {
+        threads,
+        ..Default::default()
+    };
     eprintln!("  running {label} ...");
     let summary = pool.install(|| sph::run::run_case(case, &opts, out))?;
     let (_, cols) = read_csv(&out.join("energy.csv"))?;
@@ -255,7 +306,13 @@ fn run_standing(case: &Case, label: &str, a_over_dx: Real, out: &Path, pool: &ra
 }
 
 /// `nwt report standing-wave`: the paper's Figs. 2 and 3 redone.
-pub fn standing_wave(out: &Path, pool: &rayon::ThreadPool, threads: usize, max_resolution: u32, periods: Real) -> Result<()> {
+pub fn standing_wave(
+    out: &Path,
+    pool: &rayon::ThreadPool,
+    threads: usize,
+    max_resolution: u32,
+    periods: Real,
+) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let runs_dir = out.join("runs");
     let g: Real = 9.81;
@@ -266,7 +323,14 @@ pub fn standing_wave(out: &Path, pool: &rayon::ThreadPool, threads: usize, max_r
     for &a in &[0.5, 1.0, 4.0] {
         let case = standing_wave_case(120, a, periods, &[])?;
         let label = format!("H/dx=120, A/dx={a}");
-        fig2.push(run_standing(&case, &label, a, &runs_dir.join(format!("fig2_A{a}")), pool, threads)?);
+        fig2.push(run_standing(
+            &case,
+            &label,
+            a,
+            &runs_dir.join(format!("fig2_A{a}")),
+            pool,
+            threads,
+        )?);
     }
     let mut fig3 = Vec::new();
     for &r in &[60u32, 120, 240, 480] {
@@ -278,19 +342,52 @@ pub fn standing_wave(out: &Path, pool: &rayon::ThreadPool, threads: usize, max_r
             // The same run as Fig. 2's A/dx = 4.
             let case = standing_wave_case(120, 4.0, periods, &[])?;
             let label = format!("H/dx=120, A/dx={a}");
-            fig3.push(run_standing(&case, &label, a, &runs_dir.join("fig3_H120"), pool, threads)?);
+            fig3.push(run_standing(
+                &case,
+                &label,
+                a,
+                &runs_dir.join("fig3_H120"),
+                pool,
+                threads,
+            )?);
             continue;
         }
         let case = standing_wave_case(r, a, periods, &[])?;
         let label = format!("H/dx={r}, A/dx={a}");
-        fig3.push(run_standing(&case, &label, a, &runs_dir.join(format!("fig3_H{r}")), pool, threads)?);
+        fig3.push(run_standing(
+            &case,
+            &label,
+            a,
+            &runs_dir.join(format!("fig3_H{r}")),
+            pool,
+            threads,
+        )?);
     }
     // Figures: E_kin/E_0 against t sqrt(g/H), SPH solid, Lighthill dashed.
-    let lighthill = |beta: Real, t: &[Real]| -> Vec<(Real, Real)> { t.iter().map(|&t| (t / ts, (-beta * t).exp() * 0.5 * (1.0 + (2.0 * omega * t).cos()))).collect() };
+    let lighthill = |beta: Real, t: &[Real]| -> Vec<(Real, Real)> {
+        t.iter()
+            .map(|&t| {
+                (
+                    t / ts,
+                    (-beta * t).exp() * 0.5 * (1.0 + (2.0 * omega * t).cos()),
+                )
+            })
+            .collect()
+    };
     let figure = |runs: &[StandingRun], name: &str, title: &str| -> Result<()> {
         let mut series = Vec::new();
         for (i, r) in runs.iter().enumerate() {
-            series.push(Series { label: format!("SPH {}", r.label), points: r.t.iter().zip(&r.e).map(|(&t, &e)| (t / ts, e / r.e0)).collect(), colour: i, dashed: false });
+            series.push(Series {
+                label: format!("SPH {}", r.label),
+                points: r
+                    .t
+                    .iter()
+                    .zip(&r.e)
+                    .map(|(&t, &e)| (t / ts, e / r.e0))
+                    .collect(),
+                colour: i,
+                dashed: false,
+            });
         }
         let mut seen = Vec::new();
         for (i, r) in runs.iter().enumerate() {
@@ -298,12 +395,32 @@ pub fn standing_wave(out: &Path, pool: &rayon::ThreadPool, threads: usize, max_r
                 continue;
             }
             seen.push(r.beta_theory);
-            series.push(Series { label: format!("eq. (9), beta = {:.4}", r.beta_theory * ts), points: lighthill(r.beta_theory, &r.t), colour: if runs.len() == 3 { 5 } else { i }, dashed: true });
+            series.push(Series {
+                label: format!("eq. (9), beta = {:.4}", r.beta_theory * ts),
+                points: lighthill(r.beta_theory, &r.t),
+                colour: if runs.len() == 3 { 5 } else { i },
+                dashed: true,
+            });
         }
-        line_figure(&out.join(name), title, "t sqrt(g/H)", "E_kin / E_kin(0)", &series, false)
+        line_figure(
+            &out.join(name),
+            title,
+            "t sqrt(g/H)",
+            "E_kin / E_kin(0)",
+            &series,
+            false,
+        )
     };
-    figure(&fig2, "fig2_kinetic_energy_amplitude", "Standing wave, H/dx = 120, alpha = 0.05 (paper Fig. 2)")?;
-    figure(&fig3, "fig3_kinetic_energy_resolution", "Standing wave, A = H/30, alpha = 0.05 (paper Fig. 3)")?;
+    figure(
+        &fig2,
+        "fig2_kinetic_energy_amplitude",
+        "Standing wave, H/dx = 120, alpha = 0.05 (paper Fig. 2)",
+    )?;
+    figure(
+        &fig3,
+        "fig3_kinetic_energy_resolution",
+        "Standing wave, A = H/30, alpha = 0.05 (paper Fig. 3)",
+    )?;
     // CSV of the energy histories (every 4th sample) and the summary table.
     let mut csv = String::from("run,H_dx,A_dx,t_nd,E_kin_over_E0,E_lighthill_over_E0\n");
     for r in fig2.iter().chain(fig3.iter()) {
@@ -312,14 +429,26 @@ pub fn standing_wave(out: &Path, pool: &rayon::ThreadPool, threads: usize, max_r
                 continue;
             }
             let el = (-r.beta_theory * t).exp() * 0.5 * (1.0 + (2.0 * omega * t).cos());
-            let _ = writeln!(csv, "{},{},{},{:.5},{:.6e},{:.6e}", r.label.replace(", ", " "), r.resolution, r.a_over_dx, t / ts, e / r.e0, el);
+            let _ = writeln!(
+                csv,
+                "{},{},{},{:.5},{:.6e},{:.6e}",
+                r.label.replace(", ", " "),
+                r.resolution,
+                r.a_over_dx,
+                t / ts,
+                e / r.e0,
+                el
+            );
         }
     }
     write_atomic(&out.join("kinetic_energy.csv"), csv.as_bytes())?;
     let mut table = String::from("figure,H_dx,A_dx,particles,steps,wall_time_s,threads,beta_theory,beta_fit,beta_ratio,period_sph,period_linear,period_error\n");
     let t_lin = 2.0 * PI / omega;
     let mut md = String::new();
-    let _ = writeln!(md, "# Standing wave: numerical damping against Lighthill (paper Section 3.1, Figs. 2-3)\n");
+    let _ = writeln!(
+        md,
+        "# Standing wave: numerical damping against Lighthill (paper Section 3.1, Figs. 2-3)\n"
+    );
     let _ = writeln!(md, "Made by `nwt report standing-wave --max-resolution {max_resolution} --periods {periods}` on {threads} threads in {:.0} s wall time.", started.elapsed().as_secs_f64());
     let _ = writeln!(md, "Square tank L = H = lambda = 1 m, alpha = 0.05, c0 = 10 sqrt(gH), h/dx = 4/3, delta = 0.1, eps_X = 0.25, CFL 3.5, RK4.");
     let _ = writeln!(md, "beta is in units of sqrt(g/H). Fitted beta: least squares on ln of the kinetic energy averaged over each half period (the period of E_kin), over {periods} wave periods.");
@@ -331,8 +460,30 @@ pub fn standing_wave(out: &Path, pool: &rayon::ThreadPool, threads: usize, max_r
             let bt = r.beta_theory * ts;
             let bf = r.beta_fit * ts;
             let pe = (r.period - t_lin) / t_lin;
-            let _ = writeln!(table, "{fig},{},{},{},{},{:.2},{},{bt:.5},{bf:.5},{:.4},{:.5},{:.5},{pe:.5}", r.resolution, r.a_over_dx, r.summary.particles.unwrap_or(0), r.summary.steps, r.summary.wall_time, r.summary.threads, bf / bt, r.period, t_lin);
-            let _ = writeln!(md, "| {fig} | {} | {} | {} | {} | {:.1} | {bt:.4} | {bf:.4} | {:.3} | {:+.2}% |", r.resolution, r.a_over_dx, r.summary.particles.unwrap_or(0), r.summary.steps, r.summary.wall_time, bf / bt, 100.0 * pe);
+            let _ = writeln!(
+                table,
+                "{fig},{},{},{},{},{:.2},{},{bt:.5},{bf:.5},{:.4},{:.5},{:.5},{pe:.5}",
+                r.resolution,
+                r.a_over_dx,
+                r.summary.particles.unwrap_or(0),
+                r.summary.steps,
+                r.summary.wall_time,
+                r.summary.threads,
+                bf / bt,
+                r.period,
+                t_lin
+            );
+            let _ = writeln!(
+                md,
+                "| {fig} | {} | {} | {} | {} | {:.1} | {bt:.4} | {bf:.4} | {:.3} | {:+.2}% |",
+                r.resolution,
+                r.a_over_dx,
+                r.summary.particles.unwrap_or(0),
+                r.summary.steps,
+                r.summary.wall_time,
+                bf / bt,
+                100.0 * pe
+            );
         }
     }
     if max_resolution < 480 {
@@ -352,7 +503,8 @@ pub fn calibration_path() -> std::path::PathBuf {
     if let Some(p) = std::env::var_os("NWT_CALIBRATION") {
         return p.into();
     }
-    let home = std::env::var_os("HOME").map_or_else(|| std::path::PathBuf::from("."), std::path::PathBuf::from);
+    let home = std::env::var_os("HOME")
+        .map_or_else(|| std::path::PathBuf::from("."), std::path::PathBuf::from);
     home.join(".cache").join("nwt").join("calibration.json")
 }
 

@@ -112,7 +112,11 @@ pub fn first_pass(i: usize, neighbours: &[u32], f: &Fields, k: &Kernel) -> First
         g += (f.rho[j] - rhoi) * gw;
     }
     let l = renormalization(&b);
-    FirstPass { grad_rho: l * g, lambda_min: symmetric_min_eigenvalue(&b), l }
+    FirstPass {
+        grad_rho: l * g,
+        lambda_min: symmetric_min_eigenvalue(&b),
+        l,
+    }
 }
 
 /// The time derivatives of one fluid particle.
@@ -134,7 +138,14 @@ pub struct Rates {
 ///   + alpha h c0 rho0 sum pi_ij grad W V_j, pi_ij = (u_j - u_i).r_ji/|r_ij|^2;
 /// * XSPH: D r_i/Dt = u_i + eps_X sum (u_j - u_i) W_ij V_j.
 #[inline]
-pub fn second_pass(i: usize, neighbours: &[u32], f: &Fields, grad_rho: &[Vec2], k: &Kernel, s: &SchemeParams) -> Rates {
+pub fn second_pass(
+    i: usize,
+    neighbours: &[u32],
+    f: &Fields,
+    grad_rho: &[Vec2],
+    k: &Kernel,
+    s: &SchemeParams,
+) -> Rates {
     let ri = f.r[i];
     let ui = f.u[i];
     let rhoi = f.rho[i];

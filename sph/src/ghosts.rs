@@ -99,7 +99,10 @@ pub enum Interpolation {
 impl GhostLayer {
     /// Adds a body and returns its index.
     pub fn add_body(&mut self, name: &str, motion: BodyMotion) -> u16 {
-        self.bodies.push(Body { name: name.to_owned(), motion });
+        self.bodies.push(Body {
+            name: name.to_owned(),
+            motion,
+        });
         self.motion.push(RigidMotion::fixed());
         (self.bodies.len() - 1) as u16
     }
@@ -176,7 +179,16 @@ impl GhostLayer {
     /// within the kernel support or more. Uses rayon over ghosts; each ghost writes
     /// only its own values.
     #[allow(clippy::too_many_arguments)]
-    pub fn mirror_fields(&mut self, near: &NeighbourList, r: &[Vec2], u: &[Vec2], rho: &[Real], vol: &[Real], k: &Kernel, s: &SchemeParams) {
+    pub fn mirror_fields(
+        &mut self,
+        near: &NeighbourList,
+        r: &[Vec2],
+        u: &[Vec2],
+        rho: &[Real],
+        vol: &[Real],
+        k: &Kernel,
+        s: &SchemeParams,
+    ) {
         use rayon::prelude::*;
         let n = self.len();
         self.u.resize(n, Vec2::zeros());
@@ -184,17 +196,37 @@ impl GhostLayer {
         self.p.resize(n, 0.0);
         self.grad_rho.resize(n, Vec2::zeros());
         self.method.resize(n, Interpolation::Mls);
-        let (pos, node, normal, body, mirror, motion) = (&self.pos, &self.node, &self.normal, &self.body, &self.mirror, &self.motion);
+        let (pos, node, normal, body, mirror, motion) = (
+            &self.pos,
+            &self.node,
+            &self.normal,
+            &self.body,
+            &self.mirror,
+            &self.motion,
+        );
         let out: Vec<(Vec2, Real, Real, Vec2, Interpolation)> = (0..n)
             .into_par_iter()
             .map(|g| {
                 let m = &motion[body[g] as usize];
                 let (rn, rg) = (node[g], pos[g]);
                 let ub_node = m.point_velocity(rn);
-                let fit = interpolate(near.of(g).iter().map(|&j| j as usize), r, u, rho, vol, k, rn);
+                let fit = interpolate(
+                    near.of(g).iter().map(|&j| j as usize),
+                    r,
+                    u,
+                    rho,
+                    vol,
+                    k,
+                    rn,
+                );
                 let (u_node, rho_node, grad_node, method) = match fit {
                     None => (ub_node, s.rho0, Vec2::zeros(), Interpolation::Empty),
-                    Some(f) => (f.u, f.rho, f.grad_rho.unwrap_or(f.rho * s.gravity / (s.c0 * s.c0)), f.method),
+                    Some(f) => (
+                        f.u,
+                        f.rho,
+                        f.grad_rho.unwrap_or(f.rho * s.gravity / (s.c0 * s.c0)),
+                        f.method,
+                    ),
                 };
                 // Free slip in the body's frame.
                 let rel = u_node - ub_node;
@@ -250,7 +282,15 @@ pub struct Interpolated {
 /// Shepard's sum where the 3x3 moment matrix is ill-conditioned (reciprocal
 /// condition number below 1e-3 in the 1-norm, coordinates scaled by h); None
 /// where no fluid particle lies within the support.
-pub fn interpolate(candidates: impl Iterator<Item = usize>, r: &[Vec2], u: &[Vec2], rho: &[Real], vol: &[Real], k: &Kernel, at: Vec2) -> Option<Interpolated> {
+pub fn interpolate(
+    candidates: impl Iterator<Item = usize>,
+    r: &[Vec2],
+    u: &[Vec2],
+    rho: &[Real],
+    vol: &[Real],
+    k: &Kernel,
+    at: Vec2,
+) -> Option<Interpolated> {
     use nalgebra::{Matrix3, Vector3};
     let inv_h = 1.0 / k.h;
     let mut m = Matrix3::<Real>::zeros();
@@ -276,7 +316,8 @@ pub fn interpolate(candidates: impl Iterator<Item = usize>, r: &[Vec2], u: &[Vec
         return None;
     }
     if let Some(inv) = m.try_inverse() {
-        let norm1 = |a: &Matrix3<Real>| (0..3).map(|c| a.column(c).abs().sum()).fold(0.0, Real::max);
+        let norm1 =
+            |a: &Matrix3<Real>| (0..3).map(|c| a.column(c).abs().sum()).fold(0.0, Real::max);
         let rcond = 1.0 / (norm1(&m) * norm1(&inv));
         if rcond.is_finite() && rcond > 1e-3 {
             let cu = inv * bu;
@@ -290,7 +331,12 @@ pub fn interpolate(candidates: impl Iterator<Item = usize>, r: &[Vec2], u: &[Vec
             });
         }
     }
-    Some(Interpolated { u: Vec2::new(bu[0], bv[0]) / shep, rho: br[0] / shep, grad_rho: None, method: Interpolation::Shepard })
+    Some(Interpolated {
+        u: Vec2::new(bu[0], bv[0]) / shep,
+        rho: br[0] / shep,
+        grad_rho: None,
+        method: Interpolation::Shepard,
+    })
 }
 
 #[cfg(test)]
@@ -321,8 +367,13 @@ mod tests {
         let u: Vec<Vec2> = r.iter().map(|&p| Vec2::new(p.y, 2.0 * p.x)).collect();
         let vol = vec![dx * dx; r.len()];
         let grid = CellGrid::build(&r, k.support);
-        for at in [Vec2::new(0.2, -0.1), Vec2::new(0.2, -0.01), Vec2::new(0.2, -0.001)] {
-            let f = interpolate(near(&grid, at).into_iter(), &r, &u, &rho, &vol, &k, at).expect("neighbours");
+        for at in [
+            Vec2::new(0.2, -0.1),
+            Vec2::new(0.2, -0.01),
+            Vec2::new(0.2, -0.001),
+        ] {
+            let f = interpolate(near(&grid, at).into_iter(), &r, &u, &rho, &vol, &k, at)
+                .expect("neighbours");
             assert_eq!(f.method, Interpolation::Mls, "at {at:?}");
             assert!((f.rho - lin(at)).abs() < 1e-9, "{} vs {}", f.rho, lin(at));
             let g = f.grad_rho.expect("gradient");
@@ -332,9 +383,27 @@ mod tests {
         // One particle alone: the MLS matrix is singular and Shepard is used; nothing in reach: None.
         let lone = vec![Vec2::zeros()];
         let grid = CellGrid::build(&lone, k.support);
-        let f = interpolate(near(&grid, Vec2::new(dx, 0.0)).into_iter(), &lone, &[Vec2::new(1.0, 0.0)], &[1000.0], &[dx * dx], &k, Vec2::new(dx, 0.0)).expect("one");
+        let f = interpolate(
+            near(&grid, Vec2::new(dx, 0.0)).into_iter(),
+            &lone,
+            &[Vec2::new(1.0, 0.0)],
+            &[1000.0],
+            &[dx * dx],
+            &k,
+            Vec2::new(dx, 0.0),
+        )
+        .expect("one");
         assert_eq!(f.method, Interpolation::Shepard);
         assert!((f.rho - 1000.0).abs() < 1e-9);
-        assert!(interpolate(near(&grid, Vec2::new(1.0, 0.0)).into_iter(), &lone, &[Vec2::zeros()], &[1000.0], &[dx * dx], &k, Vec2::new(1.0, 0.0)).is_none());
+        assert!(interpolate(
+            near(&grid, Vec2::new(1.0, 0.0)).into_iter(),
+            &lone,
+            &[Vec2::zeros()],
+            &[1000.0],
+            &[dx * dx],
+            &k,
+            Vec2::new(1.0, 0.0)
+        )
+        .is_none());
     }
 }

@@ -77,13 +77,19 @@ impl Kernel {
         match self.kind {
             KernelKind::Gaussian => {
                 let e = (-r2 * self.inv_h2).exp();
-                (self.norm * (e - self.cut), -2.0 * self.norm * self.inv_h2 * e)
+                (
+                    self.norm * (e - self.cut),
+                    -2.0 * self.norm * self.inv_h2 * e,
+                )
             }
             KernelKind::WendlandC2 => {
                 let q = (r2 * self.inv_h2).sqrt();
                 let a = 1.0 - 0.5 * q;
                 let a3 = a * a * a;
-                (self.norm * a3 * a * (2.0 * q + 1.0), -5.0 * self.norm * self.inv_h2 * a3)
+                (
+                    self.norm * a3 * a * (2.0 * q + 1.0),
+                    -5.0 * self.norm * self.inv_h2 * a3,
+                )
             }
         }
     }
@@ -117,10 +123,16 @@ mod tests {
         let k = Kernel::new(KernelKind::Gaussian, 0.1);
         let n = 200_000;
         let dr = k.support / n as Real;
-        let integral: Real = (0..n).map(|i| (i as Real + 0.5) * dr).map(|r| 2.0 * PI * r * k.w(r * r) * dr).sum();
+        let integral: Real = (0..n)
+            .map(|i| (i as Real + 0.5) * dr)
+            .map(|r| 2.0 * PI * r * k.w(r * r) * dr)
+            .sum();
         assert!((integral - 1.0).abs() < 1e-9, "{integral}");
         let kw = Kernel::new(KernelKind::WendlandC2, 0.1);
-        let integral: Real = (0..n).map(|i| (i as Real + 0.5) * (kw.support / n as Real)).map(|r| 2.0 * PI * r * kw.w(r * r) * (kw.support / n as Real)).sum();
+        let integral: Real = (0..n)
+            .map(|i| (i as Real + 0.5) * (kw.support / n as Real))
+            .map(|r| 2.0 * PI * r * kw.w(r * r) * (kw.support / n as Real))
+            .sum();
         assert!((integral - 1.0).abs() < 1e-9, "{integral}");
     }
 
@@ -147,7 +159,12 @@ mod tests {
         let r = (ri - rj).norm();
         let e = 1e-6;
         let dwdr = (k.w((r + e) * (r + e)) - k.w((r - e) * (r - e))) / (2.0 * e);
-        assert!((f * r - dwdr).abs() < 1e-6 * dwdr.abs(), "{} {}", f * r, dwdr);
+        assert!(
+            (f * r - dwdr).abs() < 1e-6 * dwdr.abs(),
+            "{} {}",
+            f * r,
+            dwdr
+        );
     }
 
     /// The paper: with h/dx = 4/3, a linear field is reproduced on a lattice with an
@@ -164,7 +181,11 @@ mod tests {
             let k = Kernel::new(KernelKind::Gaussian, h_over_dx * dx);
             let mut ev: Real = 0.0;
             let mut eg: Real = 0.0;
-            for at in [Vec2::zeros(), Vec2::new(0.3 * dx, 0.45 * dx), Vec2::new(0.5 * dx, 0.5 * dx)] {
+            for at in [
+                Vec2::zeros(),
+                Vec2::new(0.3 * dx, 0.45 * dx),
+                Vec2::new(0.5 * dx, 0.5 * dx),
+            ] {
                 let (s, g) = lattice_sum(&k, dx, at, f);
                 ev = ev.max((s - f(at)).abs() / f(at));
                 eg = eg.max((g - a).norm() / a.norm());
@@ -175,6 +196,9 @@ mod tests {
         let (ev1, eg1) = errors(1.0);
         assert!(ev < 3e-4, "value error {ev:e}");
         assert!(eg < 3e-3, "gradient error {eg:e}");
-        assert!(ev1 > 3.0 * ev && eg1 > 3.0 * eg, "h/dx = 1: {ev1:e} {eg1:e} vs {ev:e} {eg:e}");
+        assert!(
+            ev1 > 3.0 * ev && eg1 > 3.0 * eg,
+            "h/dx = 1: {ev1:e} {eg1:e} vs {ev:e} {eg:e}"
+        );
     }
 }

@@ -29,7 +29,10 @@ impl CellGrid {
 
     /// Rebuilds in place, reusing the buffers.
     pub fn rebuild(&mut self, points: &[Vec2], cell: Real) {
-        let (mut lo, mut hi) = (Vec2::repeat(Real::INFINITY), Vec2::repeat(Real::NEG_INFINITY));
+        let (mut lo, mut hi) = (
+            Vec2::repeat(Real::INFINITY),
+            Vec2::repeat(Real::NEG_INFINITY),
+        );
         for p in points {
             lo = lo.inf(p);
             hi = hi.sup(p);
@@ -90,7 +93,10 @@ impl CellGrid {
         let x1 = (cx + 1).min(self.nx - 1);
         for y in cy.saturating_sub(1)..=(cy + 1).min(self.ny - 1) {
             let row = y * self.nx;
-            let (a, b) = (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize);
+            let (a, b) = (
+                self.start[row + x0] as usize,
+                self.start[row + x1 + 1] as usize,
+            );
             for &j in &self.sorted[a..b] {
                 f(j as usize);
             }
@@ -143,7 +149,11 @@ impl NeighbourList {
         for l in lists {
             indices.extend_from_slice(&l);
         }
-        Self { offsets, indices, radius }
+        Self {
+            offsets,
+            indices,
+            radius,
+        }
     }
 
     /// The neighbours of query i.
@@ -165,7 +175,14 @@ mod tests {
 
     fn cloud(n: usize) -> Vec<Vec2> {
         // A deterministic scattered cloud (a low-discrepancy sequence).
-        (0..n).map(|i| Vec2::new((i as Real * 0.618_034).fract() * 3.0, (i as Real * 0.754_877).fract() * 2.0)).collect()
+        (0..n)
+            .map(|i| {
+                Vec2::new(
+                    (i as Real * 0.618_034).fract() * 3.0,
+                    (i as Real * 0.754_877).fract() * 2.0,
+                )
+            })
+            .collect()
     }
 
     #[test]
@@ -174,7 +191,10 @@ mod tests {
         let r = 0.11;
         let list = NeighbourList::build(&pts, &pts, r, true);
         for i in (0..pts.len()).step_by(37) {
-            let mut brute: Vec<u32> = (0..pts.len()).filter(|&j| j != i && (pts[j] - pts[i]).norm() < r).map(|j| j as u32).collect();
+            let mut brute: Vec<u32> = (0..pts.len())
+                .filter(|&j| j != i && (pts[j] - pts[i]).norm() < r)
+                .map(|j| j as u32)
+                .collect();
             let mut got = list.of(i).to_vec();
             brute.sort_unstable();
             got.sort_unstable();
@@ -186,7 +206,10 @@ mod tests {
     fn serial_and_parallel_agree() {
         let pts = cloud(5000);
         let par = NeighbourList::build(&pts, &pts, 0.07, true);
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("pool");
         let ser = pool.install(|| NeighbourList::build(&pts, &pts, 0.07, true));
         assert_eq!(par.offsets, ser.offsets);
         assert_eq!(par.indices, ser.indices);

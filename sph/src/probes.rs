@@ -32,7 +32,11 @@ impl<'a> ProbeField<'a> {
         let bin = kernel.support;
         let x0 = r.iter().map(|p| p.x).fold(Real::INFINITY, Real::min) - bin;
         let x1 = r.iter().map(|p| p.x).fold(Real::NEG_INFINITY, Real::max) + bin;
-        let nb = if x1 > x0 { ((x1 - x0) / bin).ceil() as usize + 1 } else { 1 };
+        let nb = if x1 > x0 {
+            ((x1 - x0) / bin).ceil() as usize + 1
+        } else {
+            1
+        };
         let mut top = vec![Real::NEG_INFINITY; nb];
         for p in r {
             let b = ((p.x - x0) / bin).floor() as usize;
@@ -40,21 +44,42 @@ impl<'a> ProbeField<'a> {
                 *t = t.max(p.y);
             }
         }
-        Self { grid, r, vol, kernel, dx, bin, x0, top }
+        Self {
+            grid,
+            r,
+            vol,
+            kernel,
+            dx,
+            bin,
+            x0,
+            top,
+        }
     }
 
     /// The fill fraction F at a point.
     pub fn fill(&self, p: Vec2) -> Real {
         let mut s = 0.0;
-        self.grid.for_each_near(p, |j| s += self.kernel.w((p - self.r[j]).norm_squared()) * self.vol[j]);
+        self.grid.for_each_near(p, |j| {
+            s += self.kernel.w((p - self.r[j]).norm_squared()) * self.vol[j]
+        });
         s
     }
 
     /// Elevation eta (m) at x, or None where no water is within the support of the line.
     pub fn elevation(&self, x: Real) -> Option<Real> {
-        let b0 = ((x - self.kernel.support - self.x0) / self.bin).floor().max(0.0) as usize;
-        let b1 = (((x + self.kernel.support - self.x0) / self.bin).floor().max(0.0) as usize).min(self.top.len() - 1);
-        let ymax = self.top.get(b0..=b1)?.iter().copied().fold(Real::NEG_INFINITY, Real::max);
+        let b0 = ((x - self.kernel.support - self.x0) / self.bin)
+            .floor()
+            .max(0.0) as usize;
+        let b1 = (((x + self.kernel.support - self.x0) / self.bin)
+            .floor()
+            .max(0.0) as usize)
+            .min(self.top.len() - 1);
+        let ymax = self
+            .top
+            .get(b0..=b1)?
+            .iter()
+            .copied()
+            .fold(Real::NEG_INFINITY, Real::max);
         if !ymax.is_finite() {
             return None;
         }
@@ -101,7 +126,10 @@ mod tests {
             // The columns right of x = 1 hold two more rows: the surface is at +2 dx there.
             let rows = if i >= 50 { 52 } else { 50 };
             for j in 0..rows {
-                r.push(Vec2::new((i as Real + 0.5) * dx, -1.0 + (j as Real + 0.5) * dx));
+                r.push(Vec2::new(
+                    (i as Real + 0.5) * dx,
+                    -1.0 + (j as Real + 0.5) * dx,
+                ));
             }
         }
         let rho = vec![1000.0; r.len()];

@@ -47,9 +47,14 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     }
     let start = Instant::now();
     let mut solver = Solver::from_case(&case)?;
-    let names: Vec<&str> = std::iter::once("t").chain(case.output.probes.iter().map(|p| p.name.as_str())).collect();
+    let names: Vec<&str> = std::iter::once("t")
+        .chain(case.output.probes.iter().map(|p| p.name.as_str()))
+        .collect();
     let mut probes = SeriesWriter::create(&out_dir.join("probes.csv"), &names)?;
-    let mut energy = SeriesWriter::create(&out_dir.join("energy.csv"), &["t", "kinetic", "potential", "total", "mass"])?;
+    let mut energy = SeriesWriter::create(
+        &out_dir.join("energy.csv"),
+        &["t", "kinetic", "potential", "total", "mass"],
+    )?;
     let t_end = case.output.t_end;
     let interval = case.output.interval;
     let mut snapshots: Vec<Real> = case.output.snapshots.clone();
@@ -92,13 +97,18 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     }
     let e1 = solver.kinetic_energy() + solver.potential_energy();
     let wall = start.elapsed().as_secs_f64();
-    let sp = case.sph.clone().unwrap_or_else(|| unreachable_params());
+    let sp = case.sph.clone().unwrap_or_else(unreachable_params);
     let mut extra = serde_json::Map::new();
     let n = solver.particles();
-    let us = if solver.steps > 0 { 1e6 * step_time / (solver.steps as Real * n as Real) } else { 0.0 };
-    let put = |m: &mut serde_json::Map<String, serde_json::Value>, k: &str, v: serde_json::Value| {
-        m.insert(k.to_owned(), v);
+    let us = if solver.steps > 0 {
+        1e6 * step_time / (solver.steps as Real * n as Real)
+    } else {
+        0.0
     };
+    let put =
+        |m: &mut serde_json::Map<String, serde_json::Value>, k: &str, v: serde_json::Value| {
+            m.insert(k.to_owned(), v);
+        };
     put(&mut extra, "dx", dx_json(solver.dx));
     put(&mut extra, "h_over_dx", sp.h_over_dx.into());
     put(&mut extra, "alpha", sp.alpha.into());
@@ -109,11 +119,23 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     put(&mut extra, "ghosts", solver.eval.ghosts.len().into());
     put(&mut extra, "us_per_particle_step", us.into());
     put(&mut extra, "step_time", step_time.into());
-    put(&mut extra, "mass_drift", ((solver.mass() - mass0) / mass0).into());
-    put(&mut extra, "energy_change", (if e0 != 0.0 { (e1 - e0) / e0.abs() } else { e1 }).into());
+    put(
+        &mut extra,
+        "mass_drift",
+        ((solver.mass() - mass0) / mass0).into(),
+    );
+    put(
+        &mut extra,
+        "energy_change",
+        (if e0 != 0.0 { (e1 - e0) / e0.abs() } else { e1 }).into(),
+    );
     put(&mut extra, "max_density_deviation", max_rho_dev.into());
     put(&mut extra, "max_speed_over_c0", max_speed.into());
-    put(&mut extra, "neighbour_list_builds", solver.eval.list_builds.into());
+    put(
+        &mut extra,
+        "neighbour_list_builds",
+        solver.eval.list_builds.into(),
+    );
     put(&mut extra, "probe_method", PROBE_METHOD.into());
     put(&mut extra, "t_nd", (solver.t / case.time_scale()).into());
     let summary = Summary {
@@ -153,11 +175,27 @@ fn unreachable_params() -> tank::case::SphParams {
     }
 }
 
-fn write_outputs(s: &Solver, case: &Case, probes: &mut SeriesWriter, energy: &mut SeriesWriter) -> std::io::Result<()> {
+fn write_outputs(
+    s: &Solver,
+    case: &Case,
+    probes: &mut SeriesWriter,
+    energy: &mut SeriesWriter,
+) -> std::io::Result<()> {
     if !case.output.probes.is_empty() {
-        let field = ProbeField::new(&s.state.r, &s.state.rho, s.eval.params.mass, s.eval.kernel, s.dx);
+        let field = ProbeField::new(
+            &s.state.r,
+            &s.state.rho,
+            s.eval.params.mass,
+            s.eval.kernel,
+            s.dx,
+        );
         let mut row = vec![s.t];
-        row.extend(case.output.probes.iter().map(|p| field.elevation(p.x).unwrap_or(Real::NAN)));
+        row.extend(
+            case.output
+                .probes
+                .iter()
+                .map(|p| field.elevation(p.x).unwrap_or(Real::NAN)),
+        );
         probes.row(&row)?;
     } else {
         probes.row(&[s.t])?;
@@ -167,10 +205,19 @@ fn write_outputs(s: &Solver, case: &Case, probes: &mut SeriesWriter, energy: &mu
 }
 
 fn write_snapshot(s: &Solver, dir: &Path, t: Real) -> std::io::Result<()> {
-    let field = ProbeField::new(&s.state.r, &s.state.rho, s.eval.params.mass, s.eval.kernel, s.dx);
+    let field = ProbeField::new(
+        &s.state.r,
+        &s.state.rho,
+        s.eval.params.mass,
+        s.eval.kernel,
+        s.dx,
+    );
     let n = (s.length / s.dx).round() as usize;
     let xs: Vec<Real> = (0..n).map(|i| (i as Real + 0.5) * s.dx).collect();
-    let eta: Vec<Real> = xs.iter().map(|&x| field.elevation(x).unwrap_or(Real::NAN)).collect();
+    let eta: Vec<Real> = xs
+        .iter()
+        .map(|&x| field.elevation(x).unwrap_or(Real::NAN))
+        .collect();
     write_surface(dir, t, &xs, &eta, "")?;
     Ok(())
 }

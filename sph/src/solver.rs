@@ -28,9 +28,21 @@ impl State {
     }
     /// self = base + c * rates.
     fn set_axpy(&mut self, base: &State, c: Real, rates: &[Rates]) {
-        self.r.par_iter_mut().zip(&base.r).zip(rates).for_each(|((y, b), k)| *y = b + c * k.dr);
-        self.u.par_iter_mut().zip(&base.u).zip(rates).for_each(|((y, b), k)| *y = b + c * k.du);
-        self.rho.par_iter_mut().zip(&base.rho).zip(rates).for_each(|((y, b), k)| *y = b + c * k.drho);
+        self.r
+            .par_iter_mut()
+            .zip(&base.r)
+            .zip(rates)
+            .for_each(|((y, b), k)| *y = b + c * k.dr);
+        self.u
+            .par_iter_mut()
+            .zip(&base.u)
+            .zip(rates)
+            .for_each(|((y, b), k)| *y = b + c * k.du);
+        self.rho
+            .par_iter_mut()
+            .zip(&base.rho)
+            .zip(rates)
+            .for_each(|((y, b), k)| *y = b + c * k.drho);
     }
 }
 
@@ -75,7 +87,10 @@ pub struct Guards {
 
 impl Default for Guards {
     fn default() -> Self {
-        Self { density_deviation: 0.05, speed_over_c0: 1.0 / 3.0 }
+        Self {
+            density_deviation: 0.05,
+            speed_over_c0: 1.0 / 3.0,
+        }
     }
 }
 
@@ -150,8 +165,16 @@ impl Evaluator {
         // Rebuild when any point moved by more than half the skin since the last build.
         let half = 0.5 * self.skin;
         let moved = self.list_r.len() != self.all_r.len()
-            || self.list_r.par_iter().zip(&self.all_r).any(|(a, b)| (a - b).norm_squared() > half * half)
-            || self.list_nodes.par_iter().zip(&self.ghosts.node).any(|(a, b)| (a - b).norm_squared() > half * half);
+            || self
+                .list_r
+                .par_iter()
+                .zip(&self.all_r)
+                .any(|(a, b)| (a - b).norm_squared() > half * half)
+            || self
+                .list_nodes
+                .par_iter()
+                .zip(&self.ghosts.node)
+                .any(|(a, b)| (a - b).norm_squared() > half * half);
         if moved {
             let radius = self.kernel.support + self.skin;
             self.list = NeighbourList::build(&self.all_r, &y.r, radius, true);
@@ -162,7 +185,8 @@ impl Evaluator {
         }
         let s = self.params;
         let vol: Vec<Real> = y.rho.par_iter().map(|&r| s.mass / r).collect();
-        self.ghosts.mirror_fields(&self.node_list, &y.r, &y.u, &y.rho, &vol, &self.kernel, &s);
+        self.ghosts
+            .mirror_fields(&self.node_list, &y.r, &y.u, &y.rho, &vol, &self.kernel, &s);
         self.all_u.clear();
         self.all_u.extend_from_slice(&y.u);
         self.all_u.extend_from_slice(&self.ghosts.u);
@@ -174,13 +198,20 @@ impl Evaluator {
         self.all_p.extend_from_slice(&self.ghosts.p);
         self.all_vol.clear();
         self.all_vol.extend_from_slice(&vol);
-        self.all_vol.extend(self.ghosts.rho.iter().map(|&r| s.mass / r));
+        self.all_vol
+            .extend(self.ghosts.rho.iter().map(|&r| s.mass / r));
         self.all_grad.resize(n + ng, Vec2::zeros());
         self.all_grad[n..].copy_from_slice(&self.ghosts.grad_rho);
     }
 
     fn fields(&self) -> Fields<'_> {
-        Fields { r: &self.all_r, u: &self.all_u, rho: &self.all_rho, p: &self.all_p, vol: &self.all_vol }
+        Fields {
+            r: &self.all_r,
+            u: &self.all_u,
+            rho: &self.all_rho,
+            p: &self.all_p,
+            vol: &self.all_vol,
+        }
     }
 
     /// The right-hand side of eq. (5) at time t for state y.
@@ -192,7 +223,11 @@ impl Evaluator {
         let first: Vec<(Vec2, Real)> = {
             let f = self.fields();
             let list = &self.list;
-            (0..n).into_par_iter().map(|i| first_pass(i, list.of(i), &f, &k)).map(|fp| (fp.grad_rho, fp.lambda_min)).collect()
+            (0..n)
+                .into_par_iter()
+                .map(|i| first_pass(i, list.of(i), &f, &k))
+                .map(|fp| (fp.grad_rho, fp.lambda_min))
+                .collect()
         };
         self.lambda_min.resize(n, 0.0);
         for (i, (g, l)) in first.into_iter().enumerate() {
@@ -204,7 +239,10 @@ impl Evaluator {
         let f = self.fields();
         let list = &self.list;
         let grad = &self.all_grad;
-        rates.par_iter_mut().enumerate().for_each(|(i, out)| *out = second_pass(i, list.of(i), &f, grad, &k, &s));
+        rates
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, out)| *out = second_pass(i, list.of(i), &f, grad, &k, &s));
         self.rates = rates;
         &self.rates
     }
@@ -329,10 +367,16 @@ impl Solver {
         let mut r = Vec::with_capacity(nx * ny);
         for j in 0..ny {
             for i in 0..nx {
-                r.push(Vec2::new((i as Real + 0.5) * dx, -h_w + (j as Real + 0.5) * dx));
+                r.push(Vec2::new(
+                    (i as Real + 0.5) * dx,
+                    -h_w + (j as Real + 0.5) * dx,
+                ));
             }
         }
-        let rho: Vec<Real> = r.iter().map(|p| params.density(rho0 * g * (-p.y))).collect();
+        let rho: Vec<Real> = r
+            .iter()
+            .map(|p| params.density(rho0 * g * (-p.y)))
+            .collect();
         let u: Vec<Vec2> = match &case.initial {
             None => vec![Vec2::zeros(); r.len()],
             Some(InitialCondition::StandingWave(sw)) => {
@@ -343,7 +387,12 @@ impl Solver {
                 let eps = 2.0 * sw.amplitude / h_w;
                 let a = eps * h_w * g / (2.0 * omega) * k / (k * h_w).cosh();
                 r.iter()
-                    .map(|p| Vec2::new(a * (k * (p.y + h_w)).cosh() * (k * p.x).sin(), -a * (k * (p.y + h_w)).sinh() * (k * p.x).cos()))
+                    .map(|p| {
+                        Vec2::new(
+                            a * (k * (p.y + h_w)).cosh() * (k * p.x).sin(),
+                            -a * (k * (p.y + h_w)).sinh() * (k * p.x).cos(),
+                        )
+                    })
                     .collect()
             }
         };
@@ -407,17 +456,26 @@ impl Solver {
         self.ytmp.set_axpy(&self.y0, 0.5 * dt, k);
         // k2
         let k = self.eval.rates(t + 0.5 * dt, &self.ytmp);
-        self.acc.par_iter_mut().zip(k).for_each(|(a, k)| accumulate(a, k, 2.0));
+        self.acc
+            .par_iter_mut()
+            .zip(k)
+            .for_each(|(a, k)| accumulate(a, k, 2.0));
         let k2 = k.to_vec();
         self.ytmp.set_axpy(&self.y0, 0.5 * dt, &k2);
         // k3
         let k = self.eval.rates(t + 0.5 * dt, &self.ytmp);
-        self.acc.par_iter_mut().zip(k).for_each(|(a, k)| accumulate(a, k, 2.0));
+        self.acc
+            .par_iter_mut()
+            .zip(k)
+            .for_each(|(a, k)| accumulate(a, k, 2.0));
         let k3 = k.to_vec();
         self.ytmp.set_axpy(&self.y0, dt, &k3);
         // k4
         let k = self.eval.rates(t + dt, &self.ytmp);
-        self.acc.par_iter_mut().zip(k).for_each(|(a, k)| accumulate(a, k, 1.0));
+        self.acc
+            .par_iter_mut()
+            .zip(k)
+            .for_each(|(a, k)| accumulate(a, k, 1.0));
         let acc = std::mem::take(&mut self.acc);
         self.state.set_axpy(&self.y0, dt / 6.0, &acc);
         self.acc = acc;
@@ -489,7 +547,12 @@ impl Solver {
     /// The largest |rho - rho0|/rho0 and the largest |u|/c0 now.
     pub fn extremes(&self) -> (Real, Real) {
         let s = &self.eval.params;
-        let d = self.state.rho.iter().map(|r| ((r - s.rho0) / s.rho0).abs()).fold(0.0, Real::max);
+        let d = self
+            .state
+            .rho
+            .iter()
+            .map(|r| ((r - s.rho0) / s.rho0).abs())
+            .fold(0.0, Real::max);
         let v = self.state.u.iter().map(|u| u.norm()).fold(0.0, Real::max) / s.c0;
         (d, v)
     }
@@ -516,16 +579,57 @@ fn accumulate(a: &mut Rates, k: &Rates, c: Real) {
 
 /// The ghosts of a closed rectangular tank [0, L] x [-H, freeboard]: the left
 /// wall, the bottom and the end wall, and the two bottom corners.
-pub fn closed_tank_ghosts(length: Real, depth: Real, freeboard: Real, dx: Real, layers: usize) -> GhostLayer {
+pub fn closed_tank_ghosts(
+    length: Real,
+    depth: Real,
+    freeboard: Real,
+    dx: Real,
+    layers: usize,
+) -> GhostLayer {
     let mut g = GhostLayer::default();
     let top = (((depth + freeboard) / dx).round()) * dx - depth;
     let left = g.add_body("left wall", BodyMotion::Fixed);
-    g.add_wall(left, Vec2::new(0.0, -depth), Vec2::new(0.0, top), Vec2::new(-1.0, 0.0), dx, layers);
-    g.add_corner(left, Vec2::new(0.0, -depth), Vec2::new(-1.0, 0.0), Vec2::new(0.0, -1.0), dx, layers);
+    g.add_wall(
+        left,
+        Vec2::new(0.0, -depth),
+        Vec2::new(0.0, top),
+        Vec2::new(-1.0, 0.0),
+        dx,
+        layers,
+    );
+    g.add_corner(
+        left,
+        Vec2::new(0.0, -depth),
+        Vec2::new(-1.0, 0.0),
+        Vec2::new(0.0, -1.0),
+        dx,
+        layers,
+    );
     let bottom = g.add_body("bottom", BodyMotion::Fixed);
-    g.add_wall(bottom, Vec2::new(0.0, -depth), Vec2::new(length, -depth), Vec2::new(0.0, -1.0), dx, layers);
+    g.add_wall(
+        bottom,
+        Vec2::new(0.0, -depth),
+        Vec2::new(length, -depth),
+        Vec2::new(0.0, -1.0),
+        dx,
+        layers,
+    );
     let right = g.add_body("end wall", BodyMotion::Fixed);
-    g.add_wall(right, Vec2::new(length, -depth), Vec2::new(length, top), Vec2::new(1.0, 0.0), dx, layers);
-    g.add_corner(right, Vec2::new(length, -depth), Vec2::new(1.0, 0.0), Vec2::new(0.0, -1.0), dx, layers);
+    g.add_wall(
+        right,
+        Vec2::new(length, -depth),
+        Vec2::new(length, top),
+        Vec2::new(1.0, 0.0),
+        dx,
+        layers,
+    );
+    g.add_corner(
+        right,
+        Vec2::new(length, -depth),
+        Vec2::new(1.0, 0.0),
+        Vec2::new(0.0, -1.0),
+        dx,
+        layers,
+    );
     g
 }

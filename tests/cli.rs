@@ -1,0 +1,144 @@
+//! The `nwt` program end to end: outputs of a run (DESIGN section 8), refusal of
+//! bad input with exit status 2 and nothing written, `list` and `check`.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn nwt() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_nwt"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("nwt-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn run_writes_the_output_contract_and_refuses_to_overwrite() {
+    let out = scratch("run");
+    let st = nwt()
+        .args([
+            "run",
+            "standing_wave",
+            "--resolution",
+            "20",
+            "--t-end",
+            "0.2",
+            "--threads",
+            "2",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    for key in [
+        "case",
+        "solver",
+        "status",
+        "resolution",
+        "particles",
+        "steps",
+        "dt",
+        "t_end",
+        "wall_time",
+        "threads",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    assert_eq!(summary["solver"], "sph");
+    assert_eq!(summary["status"], "completed");
+    assert_eq!(summary["particles"], 400);
+    let energy = std::fs::read_to_string(out.join("energy.csv")).expect("energy");
+    assert!(energy.starts_with("t,kinetic,potential,total,mass\n"));
+    let probes = std::fs::read_to_string(out.join("probes.csv")).expect("probes");
+    assert!(probes.starts_with("t,centre,quarter\n"));
+    assert!(probes.lines().count() > 30, "one row per 0.005 s");
+    assert!(out.join("surface").join("0.0000.csv").is_file());
+    // A second run into the same directory is refused, and nothing is touched.
+    let before = std::fs::read(out.join("energy.csv")).expect("read");
+    let st = nwt()
+        .args([
+            "run",
+            "standing_wave",
+            "--resolution",
+            "20",
+            "--t-end",
+            "0.1",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert_eq!(st.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&st.stderr).contains("--force"));
+    assert_eq!(std::fs::read(out.join("energy.csv")).expect("read"), before);
+    std::fs::remove_dir_all(&out).ok();
+}
+
+#[test]
+fn bad_case_is_one_line_with_position_and_writes_nothing() {
+    let dir = scratch("bad");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let case = dir.join("bad.toml");
+    std::fs::write(&case, "[tank]\ndepth = 1.0\nlength = 1.0\n[sph]\nresolution = 20\nalpah = 0.1\n[output]\nt_end = 1.0\ninterval = 0.1\n").expect("write");
+    let out = dir.join("out");
+    let st = nwt()
+        .arg("run")
+        .arg(&case)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert_eq!(st.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&st.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("bad.toml:6:1") && err.contains("alpah"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing may be written");
+    // A physically impossible value names the field and the reason.
+    std::fs::write(
+        &case,
+        "[tank]\ndepth = -1.0\nlength = 1.0\n[output]\nt_end = 1.0\ninterval = 0.1\n",
+    )
+    .expect("write");
+    let st = nwt()
+        .arg("run")
+        .arg(&case)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert_eq!(st.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&st.stderr).contains("tank.depth = -1"));
+    assert!(!out.exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn list_and_check() {
+    let st = nwt().arg("list").output().expect("runs");
+    assert!(st.status.success());
+    assert!(String::from_utf8_lossy(&st.stdout).contains("standing_wave"));
+    let st = nwt()
+        .args(["check", "standing_wave", "--json"])
+        .output()
+        .expect("runs");
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&st.stdout).expect("json");
+    assert!(v.get("warnings").is_some());
+}
