@@ -230,6 +230,7 @@ pub fn mean_period(t: &[Real], f: &[Real]) -> Option<Real> {
 }
 
 /// One standing-wave run of the report.
+#[derive(Clone)]
 struct StandingRun {
     label: String,
     resolution: u32,
@@ -339,18 +340,11 @@ pub fn standing_wave(
         }
         let a = r as Real / 30.0; // A = H/30
         if r == 120 {
-            // The same run as Fig. 2's A/dx = 4.
-            let case = standing_wave_case(120, 4.0, periods, &[])?;
-            let label = format!("H/dx=120, A/dx={a}");
-            fig3.push(run_standing(
-                &case,
-                &label,
-                a,
-                &runs_dir.join("fig3_H120"),
-                pool,
-                threads,
-            )?);
-            continue;
+            // The same run as Fig. 2's A/dx = 4: reuse it.
+            if let Some(run) = fig2.iter().find(|x| (x.a_over_dx - 4.0).abs() < 1e-12) {
+                fig3.push(run.clone());
+                continue;
+            }
         }
         let case = standing_wave_case(r, a, periods, &[])?;
         let label = format!("H/dx={r}, A/dx={a}");

@@ -16,7 +16,7 @@ pub struct SchemeParams {
     pub rho0: Real,
     /// Sound speed c0 (m/s).
     pub c0: Real,
-    /// Particle mass per unit width m = rho0 dx^2 (kg/m).
+    /// Reference particle mass per unit width m0 = rho0 dx^2 (kg/m); m0/rho0 = dx^2 is a ghost's volume.
     pub mass: Real,
     /// Artificial viscosity coefficient alpha.
     pub alpha: Real,

@@ -25,10 +25,10 @@ pub struct ProbeField<'a> {
 }
 
 impl<'a> ProbeField<'a> {
-    /// Prepares probes over fluid positions `r` with densities `rho` and particle mass `mass`.
-    pub fn new(r: &'a [Vec2], rho: &[Real], mass: Real, kernel: Kernel, dx: Real) -> Self {
+    /// Prepares probes over fluid positions `r` with densities `rho` and particle masses `mass`.
+    pub fn new(r: &'a [Vec2], rho: &[Real], mass: &[Real], kernel: Kernel, dx: Real) -> Self {
         let grid = CellGrid::build(r, kernel.support);
-        let vol = rho.iter().map(|&d| mass / d).collect();
+        let vol = rho.iter().zip(mass).map(|(&d, &m)| m / d).collect();
         let bin = kernel.support;
         let x0 = r.iter().map(|p| p.x).fold(Real::INFINITY, Real::min) - bin;
         let x1 = r.iter().map(|p| p.x).fold(Real::NEG_INFINITY, Real::max) + bin;
@@ -133,7 +133,8 @@ mod tests {
             }
         }
         let rho = vec![1000.0; r.len()];
-        let p = ProbeField::new(&r, &rho, 1000.0 * dx * dx, k, dx);
+        let m = vec![1000.0 * dx * dx; r.len()];
+        let p = ProbeField::new(&r, &rho, &m, k, dx);
         let eta = p.elevation(0.5).expect("water");
         assert!(eta.abs() < 0.02 * dx, "eta = {eta}");
         let eta = p.elevation(1.5).expect("water");

@@ -182,13 +182,7 @@ fn write_outputs(
     energy: &mut SeriesWriter,
 ) -> std::io::Result<()> {
     if !case.output.probes.is_empty() {
-        let field = ProbeField::new(
-            &s.state.r,
-            &s.state.rho,
-            s.eval.params.mass,
-            s.eval.kernel,
-            s.dx,
-        );
+        let field = ProbeField::new(&s.state.r, &s.state.rho, &s.eval.mass, s.eval.kernel, s.dx);
         let mut row = vec![s.t];
         row.extend(
             case.output
@@ -205,13 +199,7 @@ fn write_outputs(
 }
 
 fn write_snapshot(s: &Solver, dir: &Path, t: Real) -> std::io::Result<()> {
-    let field = ProbeField::new(
-        &s.state.r,
-        &s.state.rho,
-        s.eval.params.mass,
-        s.eval.kernel,
-        s.dx,
-    );
+    let field = ProbeField::new(&s.state.r, &s.state.rho, &s.eval.mass, s.eval.kernel, s.dx);
     let n = (s.length / s.dx).round() as usize;
     let xs: Vec<Real> = (0..n).map(|i| (i as Real + 0.5) * s.dx).collect();
     let eta: Vec<Real> = xs

@@ -117,6 +117,9 @@ pub struct Evaluator {
     node_list: NeighbourList,
     list_r: Vec<Vec2>,
     list_nodes: Vec<Vec2>,
+    /// Mass of each fluid particle (kg per unit width), fixed in time: rho_i(0) dx^2,
+    /// so that every particle's volume m_i/rho_i is dx^2 on the initial lattice.
+    pub mass: Vec<Real>,
     /// Smallest eigenvalue of B_i from the last evaluation (free-surface detection).
     pub lambda_min: Vec<Real>,
     rates: Vec<Rates>,
@@ -142,6 +145,7 @@ impl Evaluator {
             node_list: NeighbourList::default(),
             list_r: vec![],
             list_nodes: vec![],
+            mass: vec![],
             lambda_min: vec![],
             rates: vec![],
             list_builds: 0,
@@ -184,9 +188,24 @@ impl Evaluator {
             self.list_builds += 1;
         }
         let s = self.params;
-        let vol: Vec<Real> = y.rho.par_iter().map(|&r| s.mass / r).collect();
-        self.ghosts
-            .mirror_fields(&self.node_list, &y.r, &y.u, &y.rho, &vol, &self.kernel, &s);
+        // Fluid volumes m_i/rho_i; ghosts are not material: they sit on a lattice of
+        // spacing dx and each stands for the volume dx^2 = m0/rho0.
+        self.all_vol.resize(n + ng, 0.0);
+        self.all_vol[n..].fill(s.mass / s.rho0);
+        self.all_vol[..n]
+            .par_iter_mut()
+            .zip(&y.rho)
+            .zip(&self.mass)
+            .for_each(|((v, &r), &m)| *v = m / r);
+        self.ghosts.mirror_fields(
+            &self.node_list,
+            &y.r,
+            &y.u,
+            &y.rho,
+            &self.all_vol[..n],
+            &self.kernel,
+            &s,
+        );
         self.all_u.clear();
         self.all_u.extend_from_slice(&y.u);
         self.all_u.extend_from_slice(&self.ghosts.u);
@@ -196,10 +215,6 @@ impl Evaluator {
         self.all_p.clear();
         self.all_p.extend(y.rho.iter().map(|&r| s.pressure(r)));
         self.all_p.extend_from_slice(&self.ghosts.p);
-        self.all_vol.clear();
-        self.all_vol.extend_from_slice(&vol);
-        self.all_vol
-            .extend(self.ghosts.rho.iter().map(|&r| s.mass / r));
         self.all_grad.resize(n + ng, Vec2::zeros());
         self.all_grad[n..].copy_from_slice(&self.ghosts.grad_rho);
     }
@@ -220,19 +235,26 @@ impl Evaluator {
         let n = y.len();
         let k = self.kernel;
         let s = self.params;
-        let first: Vec<(Vec2, Real)> = {
-            let f = self.fields();
-            let list = &self.list;
-            (0..n)
-                .into_par_iter()
-                .map(|i| first_pass(i, list.of(i), &f, &k))
-                .map(|fp| (fp.grad_rho, fp.lambda_min))
-                .collect()
-        };
         self.lambda_min.resize(n, 0.0);
-        for (i, (g, l)) in first.into_iter().enumerate() {
-            self.all_grad[i] = g;
-            self.lambda_min[i] = l;
+        {
+            // Each particle writes only its own gradient and eigenvalue.
+            let f = Fields {
+                r: &self.all_r,
+                u: &self.all_u,
+                rho: &self.all_rho,
+                p: &self.all_p,
+                vol: &self.all_vol,
+            };
+            let list = &self.list;
+            self.all_grad[..n]
+                .par_iter_mut()
+                .zip(self.lambda_min.par_iter_mut())
+                .enumerate()
+                .for_each(|(i, (g, l))| {
+                    let fp = first_pass(i, list.of(i), &f, &k);
+                    *g = fp.grad_rho;
+                    *l = fp.lambda_min;
+                });
         }
         let mut rates = std::mem::take(&mut self.rates);
         rates.resize(n, Rates::default());
@@ -329,6 +351,7 @@ pub struct Solver {
     y0: State,
     ytmp: State,
     acc: Vec<Rates>,
+    kbuf: Vec<Rates>,
     /// Reorder the particles by cell every this many steps.
     pub sort_every: u64,
 }
@@ -416,9 +439,16 @@ impl Solver {
             y0: state.clone(),
             ytmp: state.clone(),
             acc: vec![Rates::default(); n],
+            kbuf: vec![Rates::default(); n],
             state,
             sort_every: 20,
         };
+        // Departure from DESIGN section 4 (m = rho0 dx^2 for all): with the hydrostatic
+        // initial density, a common mass would give V = m/rho < dx^2 at depth and an
+        // initial lattice that the discrete pressure gradient does not hold in
+        // equilibrium (the bottom pressure settles 2 g H/c0^2 above rho g H, 2% at
+        // c0 = 10 sqrt(gH), measured). With m_i = rho_i(0) dx^2 every volume is dx^2 at t = 0.
+        s.eval.mass = s.state.rho.iter().map(|&r| r * dx * dx).collect();
         s.potential_ref = s.potential_raw();
         Ok(s)
     }
@@ -438,6 +468,7 @@ impl Solver {
         let u: Vec<Vec2> = perm.iter().map(|&i| s.u[i as usize]).collect();
         let rho: Vec<Real> = perm.iter().map(|&i| s.rho[i as usize]).collect();
         let id: Vec<u32> = perm.iter().map(|&i| self.id[i as usize]).collect();
+        self.eval.mass = perm.iter().map(|&i| self.eval.mass[i as usize]).collect();
         self.state = State { r, u, rho };
         self.id = id;
         self.eval.invalidate();
@@ -460,16 +491,16 @@ impl Solver {
             .par_iter_mut()
             .zip(k)
             .for_each(|(a, k)| accumulate(a, k, 2.0));
-        let k2 = k.to_vec();
-        self.ytmp.set_axpy(&self.y0, 0.5 * dt, &k2);
+        self.kbuf.copy_from_slice(k);
+        self.ytmp.set_axpy(&self.y0, 0.5 * dt, &self.kbuf);
         // k3
         let k = self.eval.rates(t + 0.5 * dt, &self.ytmp);
         self.acc
             .par_iter_mut()
             .zip(k)
             .for_each(|(a, k)| accumulate(a, k, 2.0));
-        let k3 = k.to_vec();
-        self.ytmp.set_axpy(&self.y0, dt, &k3);
+        self.kbuf.copy_from_slice(k);
+        self.ytmp.set_axpy(&self.y0, dt, &self.kbuf);
         // k4
         let k = self.eval.rates(t + dt, &self.ytmp);
         self.acc
@@ -524,14 +555,26 @@ impl Solver {
 
     /// Kinetic energy per unit width and unit density, sum 1/2 V0 |u|^2 with V0 = m/rho0 (m^4/s^2).
     pub fn kinetic_energy(&self) -> Real {
-        let v0 = self.eval.params.mass / self.eval.params.rho0;
-        0.5 * v0 * self.state.u.iter().map(|u| u.norm_squared()).sum::<Real>()
+        let rho0 = self.eval.params.rho0;
+        0.5 * self
+            .state
+            .u
+            .iter()
+            .zip(&self.eval.mass)
+            .map(|(u, m)| m / rho0 * u.norm_squared())
+            .sum::<Real>()
     }
 
     fn potential_raw(&self) -> Real {
-        let v0 = self.eval.params.mass / self.eval.params.rho0;
+        let rho0 = self.eval.params.rho0;
         let g = -self.eval.params.gravity.y;
-        v0 * g * self.state.r.iter().map(|r| r.y).sum::<Real>()
+        g * self
+            .state
+            .r
+            .iter()
+            .zip(&self.eval.mass)
+            .map(|(r, m)| m / rho0 * r.y)
+            .sum::<Real>()
     }
 
     /// Potential energy per unit width and unit density relative to the initial state (m^4/s^2).
@@ -541,7 +584,7 @@ impl Solver {
 
     /// Total fluid mass per unit width (kg/m).
     pub fn mass(&self) -> Real {
-        self.eval.params.mass * self.particles() as Real
+        self.eval.mass.iter().sum()
     }
 
     /// The largest |rho - rho0|/rho0 and the largest |u|/c0 now.
