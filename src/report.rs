@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use tank::case::{Case, InitialCondition};
+use tank::case::Case;
 use tank::math::{Real, PI};
 use tank::output::{read_csv, write_atomic, Summary};
 use tank::theory;
@@ -575,15 +575,12 @@ pub fn bench(particles: usize, steps: u64, pool: &rayon::ThreadPool, threads: us
             "nwt bench: {n} fluid particles, {} ghosts, {:.1} neighbours per particle (with skin), {steps} RK4 steps, {threads} threads: \
              {:.3} s; {per:.3} us per particle per RK4 step, {:.3} us per particle per force evaluation; {} neighbour-list builds",
             solver.eval.ghosts.len(),
-            0.0,
+            solver.eval.mean_neighbours(),
             el,
             per / 4.0,
             solver.eval.list_builds
         );
         Ok(())
     })?;
-    if let Some(InitialCondition::StandingWave(_)) = &case.initial {
-        unreachable!();
-    }
     Ok(())
 }

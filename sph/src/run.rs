@@ -97,7 +97,8 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     }
     let e1 = solver.kinetic_energy() + solver.potential_energy();
     let wall = start.elapsed().as_secs_f64();
-    let sp = case.sph.clone().unwrap_or_else(unreachable_params);
+    // Solver::from_case has refused a case without [sph].
+    let sp = case.sph.clone().ok_or_else(|| SphError::Unsupported { field: "sph".into(), reason: "the case has no [sph] section".into() })?;
     let mut extra = serde_json::Map::new();
     let n = solver.particles();
     let us = if solver.steps > 0 {
@@ -109,7 +110,7 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         |m: &mut serde_json::Map<String, serde_json::Value>, k: &str, v: serde_json::Value| {
             m.insert(k.to_owned(), v);
         };
-    put(&mut extra, "dx", dx_json(solver.dx));
+    put(&mut extra, "dx", solver.dx.into());
     put(&mut extra, "h_over_dx", sp.h_over_dx.into());
     put(&mut extra, "alpha", sp.alpha.into());
     put(&mut extra, "delta", sp.delta.into());
@@ -154,25 +155,6 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     };
     summary.write(out_dir)?;
     Ok(summary)
-}
-
-fn dx_json(dx: Real) -> serde_json::Value {
-    dx.into()
-}
-
-fn unreachable_params() -> tank::case::SphParams {
-    // Solver::from_case has already refused a case without [sph].
-    tank::case::SphParams {
-        resolution: 0.0,
-        h_over_dx: 0.0,
-        alpha: 0.0,
-        delta: 0.0,
-        xsph: 0.0,
-        c0_factor: 0.0,
-        cfl: 0.0,
-        dt: None,
-        kernel: Default::default(),
-    }
 }
 
 fn write_outputs(

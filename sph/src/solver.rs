@@ -152,6 +152,11 @@ impl Evaluator {
         }
     }
 
+    /// Mean number of neighbours (fluid and ghost, within support + skin) per fluid particle.
+    pub fn mean_neighbours(&self) -> Real {
+        self.list.mean_count()
+    }
+
     /// Forces the neighbour lists to be rebuilt at the next evaluation.
     pub fn invalidate(&mut self) {
         self.list_r.clear();
