@@ -1,1 +1,79 @@
-//! The BEM-MEL solver (DESIGN section 5). Not yet built: see issue 3.
+//! The BEM-MEL solver (DESIGN section 5): fully nonlinear 2D potential flow in a
+//! wave tank, boundary elements (straight elements, linear phi and dphi/dn,
+//! double nodes at corners) and a mixed Eulerian-Lagrangian free surface
+//! stepped with RK4.
+//!
+//! Units: SI. Energies are per unit width and unit density (m^4/s^2), the same
+//! convention as the SPH; mass is rho times the volume per unit width (kg/m).
+
+#![warn(missing_docs)]
+
+pub mod green;
+pub mod interior;
+pub mod mesh;
+pub mod solve;
+pub mod solver;
+pub mod stepping;
+pub mod surface;
+
+use tank::math::Real;
+
+pub use solver::Simulation;
+
+/// What can go wrong in a BEM run.
+#[derive(Debug, thiserror::Error)]
+pub enum BemError {
+    /// The collocation system is singular or ill-conditioned (faer's LU gave NaN or a large residual).
+    #[error("singular or ill-conditioned boundary system: relative residual {residual:.2e} at node {node} (x = {x:.4} m, y = {y:.4} m)")]
+    Singular {
+        /// Row (boundary point) with the largest residual.
+        node: usize,
+        /// Its x (m).
+        x: Real,
+        /// Its y (m).
+        y: Real,
+        /// Relative residual |Ax - b| / (|A||x| + |b|).
+        residual: Real,
+    },
+    /// The free surface became non-finite.
+    #[error("the free surface became non-finite at t = {t:.4} s")]
+    Diverged {
+        /// Time (s).
+        t: Real,
+    },
+    /// The case cannot be run by the BEM.
+    #[error("case: {0}")]
+    Case(String),
+    /// An output file could not be written.
+    #[error("output: {0}")]
+    Io(#[from] std::io::Error),
+}
+
+/// Options of a run given by the caller (the CLI).
+#[derive(Default)]
+pub struct RunOptions {
+    /// Free-surface nodes per wavelength; overrides the case's `bem.nodes_per_wavelength`.
+    pub resolution: Option<f64>,
+    /// End time (s); overrides the case's `output.t_end`.
+    pub t_end: Option<f64>,
+    /// Threads (informational: the run uses rayon's current pool, which the caller sets).
+    pub threads: usize,
+    /// Called after every step with the simulated time (s).
+    pub progress: Option<Box<dyn Fn(f64) + Send + Sync>>,
+}
+
+/// Runs a case with the BEM-MEL solver, writing into `out_dir` (which exists):
+/// `probes.csv` (t, eta in m per probe, one row per `output.interval`),
+/// `energy.csv` (t, kinetic, potential, total per unit width and density in
+/// m^4/s^2, mass in kg/m, work in m^4/s^2), `surface/<time>.csv` at the requested
+/// snapshots and `summary.json`. A detected overturning crest stops the run
+/// cleanly and is returned as `Ok` with status "stopped: overturning at x/H = ..,
+/// t sqrt(g/H) = ..". A failure writes summary.json with status "stopped: <error>"
+/// and returns the error.
+pub fn run_case(
+    case: &tank::Case,
+    opts: &RunOptions,
+    out_dir: &std::path::Path,
+) -> Result<tank::output::Summary, BemError> {
+    solver::run(case, opts, out_dir)
+}

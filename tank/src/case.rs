@@ -285,6 +285,36 @@ pub struct BemParams {
     /// Apply the five-point smoothing every this many steps (0: never).
     #[serde(default = "default_smooth_every")]
     pub smooth_every: u32,
+    /// Length of a bottom element over the free-surface node spacing (1: the same spacing).
+    #[serde(default = "default_bottom_coarsening")]
+    pub bottom_coarsening: Real,
+    /// Length (m) of the absorbing beach (damping zone) ending at the end wall; 0 for none.
+    #[serde(default)]
+    pub beach_length: Real,
+    /// Peak damping rate of the beach over the wave's angular frequency, nu_max/omega.
+    #[serde(default = "default_beach_strength")]
+    pub beach_strength: Real,
+}
+
+fn default_bottom_coarsening() -> Real {
+    1.0
+}
+fn default_beach_strength() -> Real {
+    1.0
+}
+
+impl Default for BemParams {
+    fn default() -> Self {
+        Self {
+            nodes_per_wavelength: default_nodes_per_wavelength(),
+            steps_per_period: default_steps_per_period(),
+            regrid_every: default_regrid_every(),
+            smooth_every: default_smooth_every(),
+            bottom_coarsening: default_bottom_coarsening(),
+            beach_length: 0.0,
+            beach_strength: default_beach_strength(),
+        }
+    }
 }
 
 fn default_nodes_per_wavelength() -> Real {
@@ -657,6 +687,17 @@ impl Case {
         if let Some(b) = &self.bem {
             finite_pos("bem.nodes_per_wavelength", b.nodes_per_wavelength)?;
             finite_pos("bem.steps_per_period", b.steps_per_period)?;
+            finite_pos("bem.bottom_coarsening", b.bottom_coarsening)?;
+            if !b.beach_length.is_finite() || b.beach_length < 0.0 || b.beach_length >= t.length {
+                return Err(bad(
+                    "bem.beach_length",
+                    b.beach_length,
+                    "must be zero (no beach) or positive and shorter than the tank (m)",
+                ));
+            }
+            if !b.beach_strength.is_finite() || b.beach_strength < 0.0 {
+                return Err(bad("bem.beach_strength", b.beach_strength, "must be zero or positive"));
+            }
         }
         let o = &self.output;
         finite_pos("output.t_end", o.t_end)?;

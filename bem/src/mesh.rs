@@ -1,0 +1,222 @@
+//! The closed boundary of the fluid, counter-clockwise: bottom (left to right),
+//! end wall (up), free surface (right to left), wave maker (down), and the
+//! fixed wall below a raised flap hinge. Straight elements between points;
+//! phi is continuous (one value per point), dphi/dn is stored per element end,
+//! so that every corner is a double node. The free-surface end points are kept
+//! on the walls.
+
+use tank::math::{Real, Vec2};
+use tank::wavemaker::RigidMotion;
+
+use crate::green::element_normal;
+
+/// What an element belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// The Lagrangian free surface (Dirichlet: phi known).
+    FreeSurface,
+    /// The moving part of the wave maker (Neumann: u_b.n).
+    Paddle,
+    /// A fixed wall: bottom, end wall, the wall below a raised hinge (Neumann: 0).
+    Wall,
+}
+
+/// The discretized boundary at one instant.
+#[derive(Debug, Clone)]
+pub struct Boundary {
+    /// Points, counter-clockwise (m). Element e joins `points[e]` to `points[e + 1]` (cyclic).
+    pub points: Vec<Vec2>,
+    /// Side of each element.
+    pub side: Vec<Side>,
+    /// Whether phi is known at a point (free-surface points, corners included).
+    pub dirichlet: Vec<bool>,
+    /// Point index of free-surface node j (j = 0 at the paddle, increasing x).
+    pub fs_point: Vec<usize>,
+    /// Point indices of the paddle, from the free-surface corner downwards.
+    pub paddle_points: Vec<usize>,
+    /// The paddle's motion (fixed for a tank without a wave maker).
+    pub motion: RigidMotion,
+}
+
+impl Boundary {
+    /// Number of points (= unknowns).
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+    /// Whether the boundary is empty.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+    /// End points of element e.
+    pub fn element(&self, e: usize) -> (Vec2, Vec2) {
+        let m = self.points.len();
+        (self.points[e], self.points[(e + 1) % m])
+    }
+    /// Point indices of element e.
+    pub fn element_points(&self, e: usize) -> (usize, usize) {
+        (e, (e + 1) % self.points.len())
+    }
+    /// Outward normal of element e.
+    pub fn normal(&self, e: usize) -> Vec2 {
+        let (a, b) = self.element(e);
+        element_normal(a, b)
+    }
+    /// Known dphi/dn (m/s) at the two ends of a solid element (u_b.n); zero for a free-surface element.
+    pub fn neumann(&self, e: usize) -> [Real; 2] {
+        match self.side[e] {
+            Side::Paddle => {
+                let (a, b) = self.element(e);
+                let n = self.normal(e);
+                [
+                    self.motion.point_velocity(a).dot(&n),
+                    self.motion.point_velocity(b).dot(&n),
+                ]
+            }
+            _ => [0.0, 0.0],
+        }
+    }
+    /// Fluid volume per unit width (m^2), int x n_x ds over the polygon.
+    pub fn volume(&self) -> Real {
+        (0..self.len())
+            .map(|e| {
+                let (a, b) = self.element(e);
+                0.5 * (a.x + b.x) * (b.y - a.y)
+            })
+            .sum()
+    }
+}
+
+/// Shape of the paddle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Paddle {
+    /// No wave maker: a fixed vertical wall at x = 0.
+    None,
+    /// A vertical piston.
+    Piston,
+    /// A flap hinged at `hinge_height` above the bottom (m).
+    Flap {
+        /// Hinge height above the bottom (m).
+        hinge_height: Real,
+    },
+}
+
+/// How the solid walls are discretized.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallSpacing {
+    /// Element length on the paddle and the end wall (m).
+    pub vertical: Real,
+    /// Element length on the bottom (m).
+    pub bottom: Real,
+}
+
+fn segments(len: Real, ds: Real) -> usize {
+    ((len / ds).ceil() as usize).max(2)
+}
+
+/// Builds the boundary around the free-surface nodes `fs` (j = 0 on the paddle,
+/// j = last on the end wall) in a tank of `depth` and `length`.
+pub fn build(
+    fs: &[Vec2],
+    depth: Real,
+    length: Real,
+    paddle: Paddle,
+    motion: RigidMotion,
+    spacing: WallSpacing,
+) -> Boundary {
+    let nfs = fs.len();
+    let mut points = Vec::with_capacity(nfs * 3);
+    let mut side = Vec::new();
+    let mut dirichlet = Vec::new();
+    // Bottom-left corner: where the paddle (or the wall below the hinge) meets the bottom.
+    let (bottom_left, hinge) = match paddle {
+        Paddle::None => (Vec2::new(0.0, -depth), None),
+        Paddle::Piston => (motion.place(Vec2::new(0.0, -depth)), None),
+        Paddle::Flap { hinge_height } => (
+            Vec2::new(0.0, -depth),
+            (hinge_height > 0.0).then(|| Vec2::new(0.0, -depth + hinge_height)),
+        ),
+    };
+    // Bottom, left to right.
+    let bl = length - bottom_left.x;
+    let nb = segments(bl, spacing.bottom);
+    for i in 0..nb {
+        points.push(Vec2::new(bottom_left.x + bl * i as Real / nb as Real, -depth));
+        side.push(Side::Wall);
+        dirichlet.push(false);
+    }
+    // End wall, up to (not including) the free-surface corner.
+    let top_r = fs[nfs - 1];
+    let hr = top_r.y + depth;
+    let nr = segments(hr, spacing.vertical);
+    for i in 0..nr {
+        points.push(Vec2::new(length, -depth + hr * i as Real / nr as Real));
+        side.push(Side::Wall);
+        dirichlet.push(false);
+    }
+    // Free surface, right to left.
+    let mut fs_point = vec![0; nfs];
+    for j in (0..nfs).rev() {
+        fs_point[j] = points.len();
+        points.push(fs[j]);
+        side.push(if j == 0 {
+            match paddle {
+                Paddle::None => Side::Wall,
+                _ => Side::Paddle,
+            }
+        } else {
+            Side::FreeSurface
+        });
+        dirichlet.push(true);
+    }
+    // Paddle, from the free-surface corner down to the hinge (or the bottom).
+    let top_l = fs[0];
+    let lower = hinge.unwrap_or(bottom_left);
+    let hl = (top_l - lower).norm();
+    let np = segments(hl, spacing.vertical);
+    let moving = if paddle == Paddle::None {
+        Side::Wall
+    } else {
+        Side::Paddle
+    };
+    let mut paddle_points = vec![fs_point[0]];
+    for i in 1..np {
+        let w = i as Real / np as Real;
+        paddle_points.push(points.len());
+        points.push(top_l + w * (lower - top_l));
+        side.push(moving);
+        dirichlet.push(false);
+    }
+    if let Some(h) = hinge {
+        // The hinge is a corner between the flap and the fixed wall below it.
+        paddle_points.push(points.len());
+        points.push(h);
+        side.push(Side::Wall);
+        dirichlet.push(false);
+        let nw = segments(h.y + depth, spacing.vertical);
+        for i in 1..nw {
+            let w = i as Real / nw as Real;
+            points.push(h + w * (bottom_left - h));
+            side.push(Side::Wall);
+            dirichlet.push(false);
+        }
+    } else {
+        paddle_points.push(0);
+    }
+    Boundary {
+        points,
+        side,
+        dirichlet,
+        fs_point,
+        paddle_points,
+        motion,
+    }
+}
+
+/// The point where the paddle line (through the body points at rest (0, -H) and
+/// (0, 0)) meets the horizontal line y = `y`.
+pub fn paddle_x_at(motion: &RigidMotion, depth: Real, y: Real) -> Real {
+    let p0 = motion.place(Vec2::new(0.0, -depth));
+    let p1 = motion.place(Vec2::new(0.0, 0.0));
+    let s = (y - p0.y) / (p1.y - p0.y);
+    p0.x + s * (p1.x - p0.x)
+}

@@ -1,0 +1,359 @@
+//! A BEM-MEL simulation of a case: set-up from the case file, the time loop with
+//! regridding, smoothing and overturning detection, and the run's output files.
+
+use std::path::Path;
+use std::time::Instant;
+
+use tank::case::{Case, InitialCondition, PaddleKind};
+use tank::math::{Real, Vec2, PI};
+use tank::output::{write_surface, SeriesWriter, Summary};
+use tank::theory;
+use tank::wavemaker::Wavemaker;
+
+use crate::mesh::{Paddle, WallSpacing};
+use crate::stepping::{Beach, Energy, Flow, SurfaceState, TankModel};
+use crate::surface;
+use crate::{BemError, RunOptions};
+
+/// A running simulation.
+pub struct Simulation {
+    /// The tank.
+    pub model: TankModel,
+    /// Current state.
+    pub state: SurfaceState,
+    /// Current time (s).
+    pub t: Real,
+    /// Time step (s).
+    pub dt: Real,
+    /// Steps taken.
+    pub steps: u64,
+    /// Regrid every this many steps (0: never).
+    pub regrid_every: u32,
+    /// Smooth every this many steps (0: never).
+    pub smooth_every: u32,
+    /// Work done by the wave maker since t = 0 (m^4/s^2 per unit density), trapezoidal in time.
+    pub work: Real,
+    /// Nodes per wavelength used.
+    pub resolution: Real,
+    /// Characteristic wave period (s).
+    pub period: Real,
+    /// Why dt has its value.
+    pub dt_rule: String,
+    last_power: Option<Real>,
+}
+
+impl Simulation {
+    /// Sets up a case: free-surface nodes at `nodes_per_wavelength` (or the case's),
+    /// the walls, the wave maker and the initial condition.
+    pub fn new(case: &Case, resolution: Option<Real>) -> Result<Self, BemError> {
+        let params = case.bem.clone().unwrap_or_default();
+        let (h, g, len) = (case.depth(), case.gravity(), case.tank.length);
+        let npw = resolution.unwrap_or(params.nodes_per_wavelength);
+        if !(npw.is_finite() && npw >= 4.0) {
+            return Err(BemError::Case(format!(
+                "resolution {npw}: at least 4 nodes per wavelength are needed"
+            )));
+        }
+        let (lambda, omega) = match case.characteristic_wave() {
+            Some((l, _, w)) => (l, w),
+            None => (len, theory::omega_from_wavelength(len, h, g)),
+        };
+        let dx = lambda / npw;
+        let nfs = ((len / dx).round() as usize).max(8) + 1;
+        let dxs = len / (nfs - 1) as Real;
+        let (paddle, wavemaker) = match &case.wavemaker {
+            None => (Paddle::None, None),
+            Some(spec) => {
+                let wm = Wavemaker::new(spec, h, g);
+                let p = match wm.kind {
+                    PaddleKind::Piston => Paddle::Piston,
+                    PaddleKind::Flap { hinge_height } => Paddle::Flap { hinge_height },
+                };
+                (p, Some(wm))
+            }
+        };
+        let spacing = WallSpacing {
+            vertical: dxs.min(h / 10.0),
+            bottom: dxs * params.bottom_coarsening,
+        };
+        let beach = (params.beach_length > 0.0).then(|| Beach {
+            start: len - params.beach_length,
+            nu_max: params.beach_strength * omega,
+        });
+        let model = TankModel {
+            depth: h,
+            length: len,
+            g,
+            paddle,
+            wavemaker,
+            spacing,
+            beach,
+        };
+        let nodes: Vec<Vec2> = (0..nfs)
+            .map(|j| Vec2::new(len * j as Real / (nfs - 1) as Real, 0.0))
+            .collect();
+        let phi = match &case.initial {
+            Some(InitialCondition::StandingWave(s)) => {
+                // Eq. (8) on y = 0: phi_0 = -(A g/omega) cos kx.
+                let l = s.wavelength.unwrap_or(len);
+                let k = 2.0 * PI / l;
+                let w = theory::omega_from_wavelength(l, h, g);
+                nodes
+                    .iter()
+                    .map(|p| -s.amplitude * g / w * (k * p.x).cos())
+                    .collect()
+            }
+            None => vec![0.0; nfs],
+        };
+        let period = 2.0 * PI / omega;
+        let dt_period = period / params.steps_per_period;
+        // Courant condition on the shortest wave the mesh carries (2 dx, deep water).
+        let dt_courant = (PI * dxs / g).sqrt();
+        let (mut dt, mut rule) = if dt_courant < dt_period {
+            (dt_courant, format!("Courant sqrt(pi dx/g) with dx = {dxs:.4e} m"))
+        } else {
+            (dt_period, format!("T/{}", params.steps_per_period))
+        };
+        // Land exactly on the output times.
+        let interval = case.output.interval;
+        let sub = (interval / dt - 1e-9).ceil().max(1.0);
+        dt = interval / sub;
+        rule.push_str(&format!(", rounded to output.interval/{sub}"));
+        Ok(Self {
+            model,
+            state: SurfaceState { nodes, phi },
+            t: 0.0,
+            dt,
+            steps: 0,
+            regrid_every: params.regrid_every,
+            smooth_every: params.smooth_every,
+            work: 0.0,
+            resolution: npw,
+            period,
+            dt_rule: rule,
+            last_power: None,
+        })
+    }
+
+    /// The flow at the current time, with phi_t solved.
+    pub fn flow(&self) -> Result<Flow, BemError> {
+        self.model.evaluate(self.t, &self.state, true)
+    }
+
+    /// Free-surface elevation (m) at x.
+    pub fn eta_at(&self, x: Real) -> Real {
+        surface::elevation_at(&self.state.nodes, x)
+    }
+
+    /// Takes one step from the flow `first` already evaluated at the current time;
+    /// returns the node index of an overturning crest if one appeared.
+    pub fn step_from(&mut self, first: &Flow, energy: &Energy) -> Result<Option<usize>, BemError> {
+        if let Some(p) = self.last_power {
+            let _ = p;
+        }
+        let mut next = self.model.rk4_step(self.t, self.dt, &self.state, first)?;
+        self.steps += 1;
+        self.t += self.dt;
+        if let Some(j) = surface::overturning(&next.nodes, 0.0) {
+            self.state = next;
+            return Ok(Some(j));
+        }
+        if self.regrid_every > 0 && self.steps % self.regrid_every as u64 == 0 {
+            surface::regrid(&mut next.nodes, &mut next.phi);
+        }
+        if self.smooth_every > 0 && self.steps % self.smooth_every as u64 == 0 {
+            let mut xs: Vec<Real> = next.nodes.iter().map(|p| p.x).collect();
+            let mut ys: Vec<Real> = next.nodes.iter().map(|p| p.y).collect();
+            surface::smooth5(&mut xs);
+            surface::smooth5(&mut ys);
+            surface::smooth5(&mut next.phi);
+            for (p, (x, y)) in next.nodes.iter_mut().zip(xs.into_iter().zip(ys)) {
+                *p = Vec2::new(x, y);
+            }
+        }
+        if next.nodes.iter().any(|p| !p.x.is_finite() || !p.y.is_finite())
+            || next.phi.iter().any(|v| !v.is_finite())
+        {
+            return Err(BemError::Diverged { t: self.t });
+        }
+        self.state = next;
+        let _ = energy;
+        Ok(None)
+    }
+
+    /// Accumulates the wave maker's work with the power at the current step (trapezoid in time).
+    pub fn account_power(&mut self, power: Real) {
+        if let Some(p) = self.last_power {
+            self.work += 0.5 * self.dt * (p + power);
+        }
+        self.last_power = Some(power);
+    }
+
+    /// Advances to time `t_end` (no outputs), returning the energy at the end and
+    /// `Some(node)` if the run stopped at an overturning crest.
+    pub fn advance_to(&mut self, t_end: Real) -> Result<(Energy, Option<usize>), BemError> {
+        loop {
+            let flow = self.flow()?;
+            let e = self.model.energy(&flow);
+            self.account_power(e.power);
+            if self.t >= t_end - 1e-9 * self.dt {
+                return Ok((e, None));
+            }
+            if let Some(j) = self.step_from(&flow, &e)? {
+                return Ok((e, Some(j)));
+            }
+        }
+    }
+}
+
+/// Runs a case into `out_dir` (see [`crate::run_case`]).
+pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, BemError> {
+    let start = Instant::now();
+    let mut sim = Simulation::new(case, opts.resolution)?;
+    let t_end = opts.t_end.unwrap_or(case.output.t_end);
+    let (h, g) = (case.depth(), case.gravity());
+    let rho = case.tank.density;
+    let tscale = (h / g).sqrt();
+    let names: Vec<&str> = std::iter::once("t")
+        .chain(case.output.probes.iter().map(|p| p.name.as_str()))
+        .collect();
+    let mut probes = SeriesWriter::create(&out_dir.join("probes.csv"), &names)?;
+    let mut energy = SeriesWriter::create(
+        &out_dir.join("energy.csv"),
+        &["t", "kinetic", "potential", "total", "mass", "work"],
+    )?;
+    let interval = case.output.interval;
+    let every = (interval / sim.dt).round().max(1.0) as u64;
+    let mut snaps: Vec<(Real, bool)> = case.output.snapshots.iter().map(|&s| (s, false)).collect();
+    let mut status = "completed".to_owned();
+    let mut v0: Option<Real> = None;
+    let mut e0: Option<Real> = None;
+    let mut max_vol_drift: Real = 0.0;
+    let mut max_balance: Real = 0.0;
+    let nodes_total;
+    let mut failure: Option<BemError> = None;
+    loop {
+        let flow = match sim.flow() {
+            Ok(f) => f,
+            Err(e) => {
+                failure = Some(e);
+                break;
+            }
+        };
+        let en = sim.model.energy(&flow);
+        sim.account_power(en.power);
+        let v0v = *v0.get_or_insert(en.volume);
+        let e0v = *e0.get_or_insert(en.kinetic + en.potential);
+        max_vol_drift = max_vol_drift.max(((en.volume - v0v) / v0v).abs());
+        let total = en.kinetic + en.potential;
+        max_balance = max_balance.max((total - e0v - sim.work).abs());
+        if sim.steps % every == 0 {
+            let mut row = vec![sim.t];
+            row.extend(case.output.probes.iter().map(|p| sim.eta_at(p.x)));
+            probes.row(&row)?;
+            energy.row(&[
+                sim.t,
+                en.kinetic,
+                en.potential,
+                total,
+                rho * en.volume,
+                sim.work,
+            ])?;
+        }
+        for (ts, done) in snaps.iter_mut() {
+            if !*done && (sim.t - *ts).abs() <= 0.5 * sim.dt + 1e-12 {
+                let xs: Vec<Real> = sim.state.nodes.iter().map(|p| p.x).collect();
+                let ys: Vec<Real> = sim.state.nodes.iter().map(|p| p.y).collect();
+                write_surface(
+                    out_dir,
+                    *ts,
+                    &xs,
+                    &ys,
+                    &format!("BEM-MEL free-surface nodes at t = {:.6} s (requested {ts} s)", sim.t),
+                )?;
+                *done = true;
+            }
+        }
+        if let Some(cb) = &opts.progress {
+            cb(sim.t);
+        }
+        if sim.t >= t_end - 1e-9 * sim.dt {
+            break;
+        }
+        match sim.step_from(&flow, &en) {
+            Ok(None) => {}
+            Ok(Some(j)) => {
+                let p = sim.state.nodes[j];
+                status = format!(
+                    "stopped: overturning at x/H = {:.3}, t sqrt(g/H) = {:.3}",
+                    p.x / h,
+                    sim.t / tscale
+                );
+                eprintln!("bem: {status}");
+                break;
+            }
+            Err(e) => {
+                failure = Some(e);
+                break;
+            }
+        }
+    }
+    nodes_total = sim.model_nodes();
+    if let Some(e) = &failure {
+        status = format!("stopped: {e}");
+    }
+    let mut extra = serde_json::Map::new();
+    let mut put = |k: &str, v: serde_json::Value| {
+        extra.insert(k.to_owned(), v);
+    };
+    put("time_scheme", "rk4 (one assembly + LU per stage)".into());
+    put("regrid_every", sim.regrid_every.into());
+    put("smooth_every", sim.smooth_every.into());
+    put("smoothing", "Longuet-Higgins & Cokelet five-point".into());
+    put("regridding", "clamped cubic spline, uniform arc length".into());
+    put("free_surface_nodes", sim.state.nodes.len().into());
+    put("dt_rule", sim.dt_rule.clone().into());
+    put("max_relative_volume_drift", max_vol_drift.into());
+    put("max_energy_minus_work_m4_s2", max_balance.into());
+    put("energy_units", "per unit width and unit density (m^4/s^2); mass kg/m".into());
+    if let Some(b) = sim.model.beach {
+        put("beach_start_m", b.start.into());
+        put("beach_nu_max_per_s", b.nu_max.into());
+    }
+    let summary = Summary {
+        case: case.name.clone(),
+        solver: "bem".into(),
+        status,
+        resolution: sim.resolution,
+        particles: None,
+        nodes: Some(nodes_total),
+        steps: sim.steps,
+        dt: sim.dt,
+        t_end: sim.t,
+        wall_time: start.elapsed().as_secs_f64(),
+        threads: rayon::current_num_threads(),
+        extra,
+    };
+    summary.write(out_dir)?;
+    match failure {
+        Some(e) => Err(e),
+        None => Ok(summary),
+    }
+}
+
+impl Simulation {
+    /// Number of boundary nodes (points of the collocation system) of the current geometry.
+    pub fn model_nodes(&self) -> usize {
+        let mut nodes = self.state.nodes.clone();
+        self.model.pin_ends(self.t, &mut nodes);
+        crate::mesh::build(
+            &nodes,
+            self.model.depth,
+            self.model.length,
+            self.model.paddle,
+            self.model.motion(self.t),
+            self.model.spacing,
+        )
+        .len()
+    }
+}

@@ -1,0 +1,367 @@
+//! The mixed Eulerian-Lagrangian free surface and its time stepping (classical
+//! RK4, one assembly and factorization per stage): D x/Dt = grad phi,
+//! D phi/Dt = -g y + |grad phi|^2/2 (p = 0 on the surface), with an optional
+//! Newtonian damping zone (absorbing beach) at the far end. Also the phi_t
+//! problem, the pressure on the paddle by Bernoulli and the energy monitors.
+
+use tank::math::{Real, Vec2};
+use tank::wavemaker::{RigidMotion, Wavemaker};
+
+use crate::mesh::{build, paddle_x_at, Boundary, Paddle, Side, WallSpacing};
+use crate::solve::{BoundaryField, System};
+use crate::surface;
+use crate::BemError;
+
+/// An absorbing beach: a Newtonian damping zone nu(x) = nu_max ((x - x0)/(L - x0))^2
+/// applied to eta and phi in the free-surface conditions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Beach {
+    /// Start of the zone (m).
+    pub start: Real,
+    /// Peak damping rate at the end wall (1/s).
+    pub nu_max: Real,
+}
+
+/// The fixed description of a tank: geometry, wave maker, discretization of the walls.
+#[derive(Debug, Clone)]
+pub struct TankModel {
+    /// Still water depth H (m).
+    pub depth: Real,
+    /// Length L (m) from the paddle's rest position to the end wall.
+    pub length: Real,
+    /// Gravity (m/s^2).
+    pub g: Real,
+    /// The paddle's shape.
+    pub paddle: Paddle,
+    /// The wave maker's law, if any.
+    pub wavemaker: Option<Wavemaker>,
+    /// Element lengths on the walls.
+    pub spacing: WallSpacing,
+    /// The absorbing beach, if any.
+    pub beach: Option<Beach>,
+}
+
+/// The state carried in time: the free-surface nodes and phi on them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfaceState {
+    /// Free-surface nodes (m), j = 0 on the paddle, the last on the end wall.
+    pub nodes: Vec<Vec2>,
+    /// Velocity potential at the nodes (m^2/s).
+    pub phi: Vec<Real>,
+}
+
+/// Everything known about the flow at one instant, from one boundary solve.
+pub struct Flow {
+    /// Time (s).
+    pub t: Real,
+    /// The boundary.
+    pub boundary: Boundary,
+    /// phi and dphi/dn on it.
+    pub field: BoundaryField,
+    /// phi_t and dphi_t/dn on it, if solved.
+    pub dfield: Option<BoundaryField>,
+    /// Fluid velocity at every boundary point (m/s).
+    pub velocity: Vec<Vec2>,
+    /// D x/Dt of the free-surface nodes (m/s).
+    pub node_rate: Vec<Vec2>,
+    /// D phi/Dt of the free-surface nodes (m^2/s^2).
+    pub phi_rate: Vec<Real>,
+}
+
+/// Energy monitors per unit width and unit density (m^4/s^2), and the mass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Energy {
+    /// Kinetic energy (1/2) int phi dphi/dn ds (m^4/s^2).
+    pub kinetic: Real,
+    /// Potential energy g int int y dA minus its value for still water in the rest tank
+    /// (m^4/s^2); g/2 int eta^2 dx when the walls do not move.
+    pub potential: Real,
+    /// Fluid volume per unit width (m^2).
+    pub volume: Real,
+    /// Power given to the water by the wave maker, -int (p/rho) u_b.n ds over the paddle (m^4/s^3).
+    pub power: Real,
+}
+
+impl TankModel {
+    /// The paddle's motion at time t.
+    pub fn motion(&self, t: Real) -> RigidMotion {
+        self.wavemaker
+            .as_ref()
+            .map_or_else(RigidMotion::fixed, |w| w.motion(t))
+    }
+
+    /// Puts the first free-surface node on the paddle (at its height), the last on the end wall.
+    pub fn pin_ends(&self, t: Real, nodes: &mut [Vec2]) {
+        let m = self.motion(t);
+        let y0 = nodes[0].y;
+        nodes[0].x = if self.paddle == Paddle::None {
+            0.0
+        } else {
+            paddle_x_at(&m, self.depth, y0)
+        };
+        let n = nodes.len();
+        nodes[n - 1].x = self.length;
+    }
+
+    fn damping(&self, x: Real) -> Real {
+        match self.beach {
+            Some(b) if x > b.start => {
+                let s = (x - b.start) / (self.length - b.start);
+                b.nu_max * s * s
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// Solves the boundary problem for the state at time t and derives the
+    /// free-surface rates; with `with_phi_t`, also the phi_t problem (same factorization).
+    pub fn evaluate(
+        &self,
+        t: Real,
+        state: &SurfaceState,
+        with_phi_t: bool,
+    ) -> Result<Flow, BemError> {
+        let mut nodes = state.nodes.clone();
+        self.pin_ends(t, &mut nodes);
+        let motion = self.motion(t);
+        let b = build(
+            &nodes,
+            self.depth,
+            self.length,
+            self.paddle,
+            motion,
+            self.spacing,
+        );
+        let m = b.len();
+        let mut known = BoundaryField {
+            phi: vec![0.0; m],
+            q: (0..m).map(|e| b.neumann(e)).collect(),
+        };
+        for (j, &p) in b.fs_point.iter().enumerate() {
+            known.phi[p] = state.phi[j];
+        }
+        let sys = System::new(&b);
+        let field = sys.solve(&known)?;
+        let nfs = nodes.len();
+        // Velocity on the free surface: dphi/dn n + dphi/ds t.
+        let s = surface::arc_length(&nodes);
+        let phis = surface::derivative(&s, &state.phi);
+        let tang = surface::tangents(&nodes);
+        let mut velocity = vec![Vec2::zeros(); m];
+        let q_fs = |p: usize| {
+            if b.side[p] == Side::FreeSurface {
+                field.q[p][0]
+            } else {
+                field.q[(p + m - 1) % m][1]
+            }
+        };
+        for j in 0..nfs {
+            let p = b.fs_point[j];
+            let tj = tang[j];
+            let nj = Vec2::new(-tj.y, tj.x);
+            let qn = q_fs(p);
+            velocity[p] = if j == 0 || j == nfs - 1 {
+                // Corner: the wall's dphi/dn and the free surface's dphi/dn.
+                let (nw, qw) = if j == 0 {
+                    (b.normal(p), field.q[p][0])
+                } else {
+                    (b.normal((p + m - 1) % m), field.q[(p + m - 1) % m][1])
+                };
+                solve2(nw, qw, nj, qn)
+            } else {
+                qn * nj + phis[j] * tj
+            };
+        }
+        // Velocity at solid points (used by interior evaluation near the walls).
+        for p in 0..m {
+            if b.dirichlet[p] {
+                continue;
+            }
+            let prev = (p + m - 1) % m;
+            let next = (p + 1) % m;
+            let (na, nb) = (b.normal(prev), b.normal(p));
+            let (qa, qb) = (field.q[prev][1], field.q[p][0]);
+            let cross = na.x * nb.y - na.y * nb.x;
+            velocity[p] = if cross.abs() > 0.5 {
+                solve2(na, qa, nb, qb)
+            } else {
+                let tdir = b.points[next] - b.points[prev];
+                let ds = tdir.norm();
+                let tt = tdir / ds;
+                let n = (na + nb).normalize();
+                0.5 * (qa + qb) * n + (field.phi[next] - field.phi[prev]) / ds * tt
+            };
+        }
+        let mut node_rate = Vec::with_capacity(nfs);
+        let mut phi_rate = Vec::with_capacity(nfs);
+        for j in 0..nfs {
+            let u = velocity[b.fs_point[j]];
+            let y = nodes[j].y;
+            let nu = self.damping(nodes[j].x);
+            node_rate.push(Vec2::new(u.x, u.y - nu * y));
+            phi_rate.push(-self.g * y + 0.5 * u.norm_squared() - nu * state.phi[j]);
+        }
+        let dfield = if with_phi_t {
+            Some(self.phi_t(&b, &sys, &field, &velocity, &node_rate, &phi_rate)?)
+        } else {
+            None
+        };
+        Ok(Flow {
+            t,
+            boundary: b,
+            field,
+            dfield,
+            velocity,
+            node_rate,
+            phi_rate,
+        })
+    }
+
+    /// The phi_t problem: Dirichlet phi_t = D phi/Dt - (D x/Dt).grad phi on the free
+    /// surface; on the paddle (Cointe 1989, Grilli et al.)
+    /// dphi_t/dn = a_b.n + (u_b - grad phi).(Omega z x n) - (U_n phi_nn + U_s phi_sn),
+    /// with phi_nn = -phi_ss (Laplace on a straight paddle) and phi_sn = d(u_b.n)/ds.
+    fn phi_t(
+        &self,
+        b: &Boundary,
+        sys: &System,
+        field: &BoundaryField,
+        velocity: &[Vec2],
+        node_rate: &[Vec2],
+        phi_rate: &[Real],
+    ) -> Result<BoundaryField, BemError> {
+        let m = b.len();
+        let mut known = BoundaryField {
+            phi: vec![0.0; m],
+            q: vec![[0.0; 2]; m],
+        };
+        for (j, &p) in b.fs_point.iter().enumerate() {
+            known.phi[p] = phi_rate[j] - node_rate[j].dot(&velocity[p]);
+        }
+        let pp = &b.paddle_points;
+        if self.paddle != Paddle::None && pp.len() >= 3 {
+            let pts: Vec<Vec2> = pp.iter().map(|&p| b.points[p]).collect();
+            let s = surface::arc_length(&pts);
+            let phi: Vec<Real> = pp.iter().map(|&p| field.phi[p]).collect();
+            let phis = surface::derivative(&s, &phi);
+            let phiss = surface::derivative(&s, &phis);
+            let mo = &b.motion;
+            let t = (pts[pts.len() - 1] - pts[0]).normalize();
+            let n = Vec2::new(t.y, -t.x);
+            let zn = Vec2::new(-n.y, n.x);
+            let zt = Vec2::new(-t.y, t.x);
+            for k in 0..pp.len() {
+                let r = pts[k];
+                let ub = mo.point_velocity(r);
+                let ab = mo.point_acceleration(r);
+                let (un, us) = (ub.dot(&n), ub.dot(&t));
+                let grad = ub.dot(&n) * n + phis[k] * t;
+                let phi_sn = mo.omega * zt.dot(&n);
+                let qt = ab.dot(&n) + mo.omega * (ub - grad).dot(&zn) - (un * (-phiss[k]) + us * phi_sn);
+                // The paddle elements are pp[k] -> pp[k+1].
+                if k + 1 < pp.len() {
+                    known.q[pp[k]][0] = qt;
+                }
+                if k > 0 {
+                    known.q[pp[k - 1]][1] = qt;
+                }
+            }
+            // Elements below the hinge are fixed walls: dphi_t/dn = 0 there.
+            for e in 0..m {
+                if b.side[e] != Side::Paddle {
+                    known.q[e] = if b.side[e] == Side::FreeSurface {
+                        known.q[e]
+                    } else {
+                        [0.0, 0.0]
+                    };
+                }
+            }
+        }
+        sys.solve(&known)
+    }
+
+    /// Energy monitors and the wave maker's power from a flow with phi_t solved.
+    pub fn energy(&self, flow: &Flow) -> Energy {
+        let b = &flow.boundary;
+        let f = &flow.field;
+        let m = b.len();
+        let mut kinetic = 0.0;
+        let mut yy = 0.0;
+        for e in 0..m {
+            let (i0, i1) = b.element_points(e);
+            let (pa, pb) = b.element(e);
+            let l = (pb - pa).norm();
+            let (p0, p1) = (f.phi[i0], f.phi[i1]);
+            let (q0, q1) = (f.q[e][0], f.q[e][1]);
+            kinetic += l / 6.0 * (2.0 * p0 * q0 + p0 * q1 + p1 * q0 + 2.0 * p1 * q1);
+            yy -= (pb.x - pa.x) * (pa.y * pa.y + pa.y * pb.y + pb.y * pb.y) / 6.0;
+        }
+        let potential = self.g * (yy + 0.5 * self.depth * self.depth * self.length);
+        let mut power = 0.0;
+        if let Some(df) = &flow.dfield {
+            for e in 0..m {
+                if b.side[e] != Side::Paddle {
+                    continue;
+                }
+                let (i0, i1) = b.element_points(e);
+                let (pa, pb) = b.element(e);
+                let n = b.normal(e);
+                let l = (pb - pa).norm();
+                let pr = |i: usize, r: Vec2| {
+                    -(df.phi[i] + 0.5 * flow.velocity[i].norm_squared() + self.g * r.y)
+                };
+                let w0 = pr(i0, pa) * b.motion.point_velocity(pa).dot(&n);
+                let w1 = pr(i1, pb) * b.motion.point_velocity(pb).dot(&n);
+                power -= 0.5 * l * (w0 + w1);
+            }
+        }
+        Energy {
+            kinetic: 0.5 * kinetic,
+            potential,
+            volume: b.volume(),
+            power,
+        }
+    }
+
+    /// One classical RK4 step of the free-surface conditions from (t, state);
+    /// `first` is the flow already evaluated at (t, state).
+    pub fn rk4_step(
+        &self,
+        t: Real,
+        dt: Real,
+        state: &SurfaceState,
+        first: &Flow,
+    ) -> Result<SurfaceState, BemError> {
+        let add = |s: &SurfaceState, f: &Flow, h: Real| SurfaceState {
+            nodes: s
+                .nodes
+                .iter()
+                .zip(&f.node_rate)
+                .map(|(x, v)| x + h * v)
+                .collect(),
+            phi: s.phi.iter().zip(&f.phi_rate).map(|(p, r)| p + h * r).collect(),
+        };
+        let s2 = add(state, first, 0.5 * dt);
+        let k2 = self.evaluate(t + 0.5 * dt, &s2, false)?;
+        let s3 = add(state, &k2, 0.5 * dt);
+        let k3 = self.evaluate(t + 0.5 * dt, &s3, false)?;
+        let s4 = add(state, &k3, dt);
+        let k4 = self.evaluate(t + dt, &s4, false)?;
+        let n = state.nodes.len();
+        let mut out = state.clone();
+        for j in 0..n {
+            out.nodes[j] += dt / 6.0
+                * (first.node_rate[j] + 2.0 * k2.node_rate[j] + 2.0 * k3.node_rate[j] + k4.node_rate[j]);
+            out.phi[j] += dt / 6.0
+                * (first.phi_rate[j] + 2.0 * k2.phi_rate[j] + 2.0 * k3.phi_rate[j] + k4.phi_rate[j]);
+        }
+        self.pin_ends(t + dt, &mut out.nodes);
+        Ok(out)
+    }
+}
+
+/// Solves n_a.u = q_a, n_b.u = q_b for u.
+fn solve2(na: Vec2, qa: Real, nb: Vec2, qb: Real) -> Vec2 {
+    let det = na.x * nb.y - na.y * nb.x;
+    Vec2::new((qa * nb.y - na.y * qb) / det, (na.x * qb - qa * nb.x) / det)
+}

@@ -1,0 +1,285 @@
+//! Operations along the free surface: tangential derivatives (five-point
+//! Lagrange differentiation in arc length), regridding along a cubic spline,
+//! the Longuet-Higgins & Cokelet five-point smoothing, and overturning detection.
+
+use tank::math::{Real, Vec2};
+
+/// Cumulative chord length along a polyline (m).
+pub fn arc_length(p: &[Vec2]) -> Vec<Real> {
+    let mut s = Vec::with_capacity(p.len());
+    let mut acc = 0.0;
+    s.push(0.0);
+    for w in p.windows(2) {
+        acc += (w[1] - w[0]).norm();
+        s.push(acc);
+    }
+    s
+}
+
+/// Weights of the derivative at s[j] of the Lagrange polynomial through the
+/// stencil `st` (indices into s).
+fn lagrange_derivative_weights(s: &[Real], st: &[usize], j: usize) -> Vec<Real> {
+    let x = s[j];
+    st.iter()
+        .map(|&k| {
+            if k == j {
+                st.iter()
+                    .filter(|&&m| m != j)
+                    .map(|&m| 1.0 / (x - s[m]))
+                    .sum()
+            } else {
+                let mut num = 1.0;
+                let mut den = 1.0;
+                for &m in st {
+                    if m != k {
+                        den *= s[k] - s[m];
+                        if m != j {
+                            num *= x - s[m];
+                        }
+                    }
+                }
+                num / den
+            }
+        })
+        .collect()
+}
+
+/// Five-point stencil around j (shifted inwards at the ends).
+fn stencil(n: usize, j: usize) -> Vec<usize> {
+    let w = 5.min(n);
+    let start = j.saturating_sub(w / 2).min(n - w);
+    (start..start + w).collect()
+}
+
+/// d f/ds at every node for several fields sampled on the same arc lengths.
+pub fn derivative(s: &[Real], f: &[Real]) -> Vec<Real> {
+    let n = s.len();
+    (0..n)
+        .map(|j| {
+            let st = stencil(n, j);
+            let w = lagrange_derivative_weights(s, &st, j);
+            st.iter().zip(&w).map(|(&k, &wk)| wk * f[k]).sum()
+        })
+        .collect()
+}
+
+/// Unit tangent (towards increasing index) at every node, from the five-point derivative of x(s), y(s).
+pub fn tangents(p: &[Vec2]) -> Vec<Vec2> {
+    let s = arc_length(p);
+    let xs: Vec<Real> = p.iter().map(|v| v.x).collect();
+    let ys: Vec<Real> = p.iter().map(|v| v.y).collect();
+    let dx = derivative(&s, &xs);
+    let dy = derivative(&s, &ys);
+    dx.iter()
+        .zip(&dy)
+        .map(|(&a, &b)| Vec2::new(a, b).normalize())
+        .collect()
+}
+
+/// A natural cubic spline through (s_i, f_i).
+#[derive(Debug, Clone)]
+pub struct Spline {
+    s: Vec<Real>,
+    f: Vec<Real>,
+    m: Vec<Real>,
+}
+
+impl Spline {
+    /// Builds the natural spline (second derivative zero at the ends).
+    pub fn new(s: &[Real], f: &[Real]) -> Self {
+        Self::with_ends(s, f, None)
+    }
+
+    /// Builds the clamped spline with end slopes `ends` = (f'(s_0), f'(s_n)), or the natural one.
+    pub fn with_ends(s: &[Real], f: &[Real], ends: Option<(Real, Real)>) -> Self {
+        let n = s.len();
+        let mut m = vec![0.0; n];
+        if n > 2 {
+            // Tridiagonal system a_i m_{i-1} + b_i m_i + c_i m_{i+1} = r_i.
+            let mut a = vec![0.0; n];
+            let mut b = vec![1.0; n];
+            let mut c = vec![0.0; n];
+            let mut r = vec![0.0; n];
+            for i in 1..n - 1 {
+                let h0 = s[i] - s[i - 1];
+                let h1 = s[i + 1] - s[i];
+                a[i] = h0 / 6.0;
+                b[i] = (h0 + h1) / 3.0;
+                c[i] = h1 / 6.0;
+                r[i] = (f[i + 1] - f[i]) / h1 - (f[i] - f[i - 1]) / h0;
+            }
+            if let Some((d0, d1)) = ends {
+                let h0 = s[1] - s[0];
+                b[0] = h0 / 3.0;
+                c[0] = h0 / 6.0;
+                r[0] = (f[1] - f[0]) / h0 - d0;
+                let h1 = s[n - 1] - s[n - 2];
+                a[n - 1] = h1 / 6.0;
+                b[n - 1] = h1 / 3.0;
+                r[n - 1] = d1 - (f[n - 1] - f[n - 2]) / h1;
+            }
+            // Thomas algorithm.
+            let mut cp = vec![0.0; n];
+            let mut dp = vec![0.0; n];
+            cp[0] = c[0] / b[0];
+            dp[0] = r[0] / b[0];
+            for i in 1..n {
+                let den = b[i] - a[i] * cp[i - 1];
+                cp[i] = c[i] / den;
+                dp[i] = (r[i] - a[i] * dp[i - 1]) / den;
+            }
+            m[n - 1] = dp[n - 1];
+            for i in (0..n - 1).rev() {
+                m[i] = dp[i] - cp[i] * m[i + 1];
+            }
+        }
+        Self {
+            s: s.to_vec(),
+            f: f.to_vec(),
+            m,
+        }
+    }
+
+    /// Value at `x` (clamped to the range).
+    pub fn at(&self, x: Real) -> Real {
+        let n = self.s.len();
+        let x = x.clamp(self.s[0], self.s[n - 1]);
+        let i = self.s.partition_point(|&v| v <= x).clamp(1, n - 1) - 1;
+        let h = self.s[i + 1] - self.s[i];
+        let a = (self.s[i + 1] - x) / h;
+        let b = (x - self.s[i]) / h;
+        a * self.f[i]
+            + b * self.f[i + 1]
+            + ((a * a * a - a) * self.m[i] + (b * b * b - b) * self.m[i + 1]) * h * h / 6.0
+    }
+}
+
+/// Redistributes the nodes uniformly in arc length along cubic splines of
+/// x(s), y(s) and phi(s) (the end nodes stay where they are).
+pub fn regrid(p: &mut [Vec2], phi: &mut [Real]) {
+    let n = p.len();
+    if n < 4 {
+        return;
+    }
+    let s = arc_length(p);
+    let xs: Vec<Real> = p.iter().map(|v| v.x).collect();
+    let ys: Vec<Real> = p.iter().map(|v| v.y).collect();
+    // Clamped splines, end slopes from the five-point derivative: fourth order up to the walls.
+    let clamp = |f: &[Real]| {
+        let d = derivative(&s, f);
+        Spline::with_ends(&s, f, Some((d[0], d[n - 1])))
+    };
+    let sx = clamp(&xs);
+    let sy = clamp(&ys);
+    let sp = clamp(phi);
+    let total = s[n - 1];
+    for j in 1..n - 1 {
+        let t = total * j as Real / (n - 1) as Real;
+        p[j] = Vec2::new(sx.at(t), sy.at(t));
+        phi[j] = sp.at(t);
+    }
+}
+
+/// The five-point smoothing of Longuet-Higgins & Cokelet (1976),
+/// f_j <- (-f_{j-2} + 4 f_{j-1} + 10 f_j + 4 f_{j+1} - f_{j+2})/16, at the
+/// interior nodes j = 2 .. n-3 (the two nodes next to each end are left alone).
+pub fn smooth5(f: &mut [Real]) {
+    let n = f.len();
+    if n < 5 {
+        return;
+    }
+    let old = f.to_vec();
+    for j in 2..n - 2 {
+        f[j] = (-old[j - 2] + 4.0 * old[j - 1] + 10.0 * old[j] + 4.0 * old[j + 1] - old[j + 2])
+            / 16.0;
+    }
+}
+
+/// The first free-surface chord whose tangent is within `tol` of vertical or
+/// reversed (x_{j+1} - x_j <= tol |p_{j+1} - p_j|), i.e. an overturning crest;
+/// returns the crest node (the highest node within two chords).
+pub fn overturning(p: &[Vec2], tol: Real) -> Option<usize> {
+    for j in 0..p.len().saturating_sub(1) {
+        let d = p[j + 1] - p[j];
+        if d.x <= tol * d.norm() {
+            let lo = j.saturating_sub(2);
+            let hi = (j + 3).min(p.len() - 1);
+            let mut best = j;
+            for k in lo..=hi {
+                if p[k].y > p[best].y {
+                    best = k;
+                }
+            }
+            return Some(best);
+        }
+    }
+    None
+}
+
+/// eta(x) on the free surface by linear interpolation between nodes (the first
+/// crossing of the vertical line x).
+pub fn elevation_at(p: &[Vec2], x: Real) -> Real {
+    for w in p.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if (a.x <= x && x <= b.x) || (b.x <= x && x <= a.x) {
+            let d = b.x - a.x;
+            if d.abs() < 1e-300 {
+                return a.y;
+            }
+            return a.y + (x - a.x) / d * (b.y - a.y);
+        }
+    }
+    if x < p[0].x {
+        p[0].y
+    } else {
+        p[p.len() - 1].y
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn five_point_derivative_is_fourth_order() {
+        let err = |n: usize| {
+            let s: Vec<Real> = (0..n)
+                .map(|i| {
+                    let u = i as Real / (n - 1) as Real;
+                    u + 0.1 * (3.0 * u).sin() / 3.0
+                })
+                .collect();
+            let f: Vec<Real> = s.iter().map(|v| (2.0 * v).sin()).collect();
+            let d = derivative(&s, &f);
+            s.iter()
+                .zip(&d)
+                .map(|(v, dv)| (dv - 2.0 * (2.0 * v).cos()).abs())
+                .fold(0.0, Real::max)
+        };
+        let (e1, e2) = (err(21), err(41));
+        // Fourth order in the interior, third at the one-sided ends: at least 2^3.
+        assert!(e1 / e2 > 7.0, "{e1} {e2}");
+    }
+
+    #[test]
+    fn smoothing_removes_the_sawtooth_and_keeps_a_long_wave() {
+        let n = 40;
+        let mut f: Vec<Real> = (0..n).map(|j| if j % 2 == 0 { 1.0 } else { -1.0 }).collect();
+        smooth5(&mut f);
+        assert!(f[2..n - 2].iter().all(|v| v.abs() < 1e-12));
+        // A wave of 40 nodes per wavelength: response (10 + 8 cos t - 2 cos 2t)/16.
+        let th = 2.0 * std::f64::consts::PI / 40.0;
+        let mut g: Vec<Real> = (0..n).map(|j| (th * j as Real).cos()).collect();
+        smooth5(&mut g);
+        let r = (10.0 + 8.0 * th.cos() - 2.0 * (2.0 * th).cos()) / 16.0;
+        assert!((g[20] - r * (th * 20.0).cos()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn spline_reproduces_a_cubic_in_the_interior() {
+        let s: Vec<Real> = (0..30).map(|i| i as Real * 0.1).collect();
+        let f: Vec<Real> = s.iter().map(|v| v.sin()).collect();
+        let sp = Spline::new(&s, &f);
+        assert!((sp.at(1.45) - 1.45_f64.sin()).abs() < 1e-5);
+    }
+}
