@@ -7,6 +7,12 @@ use tank::math::{Real, Vec2, PI};
 
 const INV_2PI: Real = 1.0 / (2.0 * PI);
 
+/// 2-point Gauss-Legendre on [-1, 1]: (abscissa, weight).
+const GL2: [(Real, Real); 2] = [
+    (-0.577_350_269_189_625_8, 1.0),
+    (0.577_350_269_189_625_8, 1.0),
+];
+
 /// 4-point Gauss-Legendre on [-1, 1]: (abscissa, weight).
 const GL4: [(Real, Real); 4] = [
     (-0.861_136_311_594_052_6, 0.347_854_845_137_453_8),
@@ -85,9 +91,13 @@ fn adaptive(
     let pb = a + xi1 * (b - a);
     let len = (pb - pa).norm();
     let d = distance_to_segment(x, pa, pb);
-    let rule: &[(Real, Real)] = if d >= 8.0 * len {
+    // Gauss-Legendre error for an integrand analytic in the Bernstein ellipse of
+    // parameter rho ~ 4 d/len is about rho^(-2n): below 1e-8 with these limits.
+    let rule: &[(Real, Real)] = if d >= 25.0 * len {
+        &GL2
+    } else if d >= 3.0 * len {
         &GL4
-    } else if d >= 2.0 * len || depth >= 40 {
+    } else if d >= len || depth >= 40 {
         &GL8
     } else {
         let xm = 0.5 * (xi0 + xi1);

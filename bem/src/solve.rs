@@ -12,6 +12,11 @@ use crate::green::{element_integrals, singular_integrals};
 use crate::mesh::{Boundary, Side};
 use crate::BemError;
 
+/// Below this many nodes the assembly runs serially: the rows are too cheap
+/// for threads to pay on a shared machine (measured: 244 nodes took 4 ms on one
+/// thread and 18-27 ms on two while another build ran).
+pub const PARALLEL_MIN: usize = 400;
+
 /// The assembled and factorized boundary system of one geometry.
 pub struct System {
     m: usize,
@@ -40,37 +45,54 @@ impl System {
     /// Assembles (in parallel over rows, on rayon's current pool) and factorizes the system.
     pub fn new(b: &Boundary) -> Self {
         let m = b.len();
+        Self::assemble(b, m >= PARALLEL_MIN && rayon::current_num_threads() > 1)
+    }
+
+    /// Assembles and factorizes, in parallel over rows or serially (the serial twin).
+    pub fn assemble(b: &Boundary, parallel: bool) -> Self {
+        let m = b.len();
         let elems: Vec<(usize, usize, Vec2, Vec2)> = (0..m)
             .map(|e| {
                 let (i0, i1) = b.element_points(e);
                 (i0, i1, b.points[i0], b.points[i1])
             })
             .collect();
+        let t0 = std::time::Instant::now();
         let mut h = vec![0.0; m * m];
         let mut g = vec![0.0; m * 2 * m];
-        h.par_chunks_mut(m)
-            .zip(g.par_chunks_mut(2 * m))
-            .enumerate()
-            .for_each(|(i, (hrow, grow))| {
-                let x = b.points[i];
-                for (e, &(i0, i1, pa, pb)) in elems.iter().enumerate() {
-                    let r = if i0 == i {
-                        singular_integrals(pa, pb, true)
-                    } else if i1 == i {
-                        singular_integrals(pa, pb, false)
-                    } else {
-                        element_integrals(x, pa, pb)
-                    };
-                    hrow[i0] += r.h0;
-                    hrow[i1] += r.h1;
-                    grow[2 * e] = r.g0;
-                    grow[2 * e + 1] = r.g1;
-                }
-                // Free term from the rigid mode: phi = 1 gives c_i = -sum_j h_ij.
-                hrow[i] = 0.0;
-                let s: Real = hrow.iter().sum();
-                hrow[i] = -s;
-            });
+        let row = |i: usize, hrow: &mut [Real], grow: &mut [Real]| {
+            let x = b.points[i];
+            for (e, &(i0, i1, pa, pb)) in elems.iter().enumerate() {
+                let r = if i0 == i {
+                    singular_integrals(pa, pb, true)
+                } else if i1 == i {
+                    singular_integrals(pa, pb, false)
+                } else {
+                    element_integrals(x, pa, pb)
+                };
+                hrow[i0] += r.h0;
+                hrow[i1] += r.h1;
+                grow[2 * e] = r.g0;
+                grow[2 * e + 1] = r.g1;
+            }
+            // Free term from the rigid mode: phi = 1 gives c_i = -sum_j h_ij.
+            hrow[i] = 0.0;
+            let s: Real = hrow.iter().sum();
+            hrow[i] = -s;
+        };
+        if parallel {
+            h.par_chunks_mut(m)
+                .zip(g.par_chunks_mut(2 * m))
+                .enumerate()
+                .with_max_len(8)
+                .for_each(|(i, (hrow, grow))| row(i, hrow, grow));
+        } else {
+            h.chunks_mut(m)
+                .zip(g.chunks_mut(2 * m))
+                .enumerate()
+                .for_each(|(i, (hrow, grow))| row(i, hrow, grow));
+        }
+        let t1 = t0.elapsed();
         let fs_element: Vec<bool> = (0..m).map(|e| b.side[e] == Side::FreeSurface).collect();
         let a = Mat::from_fn(m, m, |i, j| {
             if b.dirichlet[j] {
@@ -91,7 +113,11 @@ impl System {
         let anorm = (0..m)
             .map(|i| (0..m).map(|j| a[(i, j)].abs()).sum::<Real>())
             .fold(0.0, Real::max);
+        let t2 = t0.elapsed();
         let lu = a.partial_piv_lu();
+        if std::env::var_os("BEM_TIMING").is_some() {
+            eprintln!("assembly {t1:?} matrix {t2:?} lu {:?}", t0.elapsed());
+        }
         Self {
             m,
             h,
@@ -109,23 +135,25 @@ impl System {
     /// solid elements (other entries ignored). Returns the full boundary field.
     pub fn solve(&self, known: &BoundaryField) -> Result<BoundaryField, BemError> {
         let m = self.m;
-        let rhs: Vec<Real> = (0..m)
-            .into_par_iter()
-            .map(|i| {
-                let hrow = &self.h[i * m..(i + 1) * m];
-                let grow = &self.g[i * 2 * m..(i + 1) * 2 * m];
-                let mut s = 0.0;
-                for j in 0..m {
-                    if self.dirichlet[j] {
-                        s -= hrow[j] * known.phi[j];
-                    }
-                    if !self.fs_element[j] {
-                        s += grow[2 * j] * known.q[j][0] + grow[2 * j + 1] * known.q[j][1];
-                    }
+        let row = |i: usize| {
+            let hrow = &self.h[i * m..(i + 1) * m];
+            let grow = &self.g[i * 2 * m..(i + 1) * 2 * m];
+            let mut s = 0.0;
+            for j in 0..m {
+                if self.dirichlet[j] {
+                    s -= hrow[j] * known.phi[j];
                 }
-                s
-            })
-            .collect();
+                if !self.fs_element[j] {
+                    s += grow[2 * j] * known.q[j][0] + grow[2 * j + 1] * known.q[j][1];
+                }
+            }
+            s
+        };
+        let rhs: Vec<Real> = if m >= PARALLEL_MIN {
+            (0..m).into_par_iter().map(row).collect()
+        } else {
+            (0..m).map(row).collect()
+        };
         let bmat = Mat::from_fn(m, 1, |i, _| rhs[i]);
         let x = self.lu.solve(&bmat);
         // Residual check: faer returns NaN or garbage silently for a singular matrix.
@@ -233,5 +261,54 @@ mod tests {
         assert!(errs[1].0 < 0.3 * errs[0].0, "{errs:?}");
         assert!(errs[1].0 < 1e-3, "{errs:?}");
         assert!(errs[1].1 < 0.6 * errs[0].1, "{errs:?}");
+    }
+}
+
+#[cfg(test)]
+mod twins {
+    use super::*;
+    use crate::mesh::{build, Paddle, WallSpacing};
+    use tank::wavemaker::RigidMotion;
+
+    /// The parallel assembly is the serial one, bit for bit (each row is computed by one task).
+    #[test]
+    fn parallel_and_serial_assembly_agree() {
+        let fs: Vec<Vec2> = (0..=30)
+            .map(|j| Vec2::new(j as Real / 10.0, 0.05 * (j as Real).sin()))
+            .collect();
+        let sp = WallSpacing { vertical: 0.1, bottom: 0.2 };
+        let b = build(&fs, 1.0, 3.0, Paddle::Piston, RigidMotion::fixed(), sp);
+        let p = System::assemble(&b, true);
+        let s = System::assemble(&b, false);
+        assert_eq!(p.h, s.h);
+        assert_eq!(p.g, s.g);
+    }
+}
+
+#[cfg(test)]
+mod timing {
+    use super::*;
+    use crate::mesh::{build, Paddle, WallSpacing};
+    use tank::wavemaker::RigidMotion;
+    #[test]
+    #[ignore]
+    fn assembly_timing() {
+        let n = 100;
+        let fs: Vec<Vec2> = (0..=n).map(|j| Vec2::new(2.0 * j as Real / n as Real, 0.0)).collect();
+        let sp = WallSpacing { vertical: 0.02, bottom: 0.02 };
+        let b = build(&fs, 1.0, 2.0, Paddle::None, RigidMotion::fixed(), sp);
+        let t = std::time::Instant::now();
+        let sys = System::new(&b);
+        eprintln!("M = {} new: {:?}", b.len(), t.elapsed());
+        let _ = sys;
+        let t = std::time::Instant::now();
+        let a = Mat::<Real>::from_fn(b.len(), b.len(), |i, j| ((i * 7 + j * 3) % 11) as Real + if i == j { 50.0 } else { 0.0 });
+        let t2 = t0.elapsed();
+        let lu = a.partial_piv_lu();
+        if std::env::var_os("BEM_TIMING").is_some() {
+            eprintln!("assembly {t1:?} matrix {t2:?} lu {:?}", t0.elapsed());
+        }
+        eprintln!("lu only: {:?}", t.elapsed());
+        let _ = lu;
     }
 }

@@ -171,7 +171,11 @@ impl Simulation {
                 *p = Vec2::new(x, y);
             }
         }
-        if next.nodes.iter().any(|p| !p.x.is_finite() || !p.y.is_finite())
+        let (h, l) = (self.model.depth, self.model.length);
+        if next
+            .nodes
+            .iter()
+            .any(|p| !p.x.is_finite() || !p.y.is_finite() || p.y <= -h || p.x > l + 1e-9 || p.x < -l)
             || next.phi.iter().any(|v| !v.is_finite())
         {
             return Err(BemError::Diverged { t: self.t });

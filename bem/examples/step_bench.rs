@@ -1,0 +1,45 @@
+//! Wall time of one BEM-MEL time step (four assemblies + LU + the phi_t solve)
+//! for a piston tank with about N boundary nodes.
+//!
+//! `cargo run --release -p bem --example step_bench -- 500 1000 2000`
+
+use std::time::Instant;
+
+fn main() {
+    let sizes: Vec<usize> = std::env::args()
+        .skip(1)
+        .filter_map(|a| a.parse().ok())
+        .collect();
+    let sizes = if sizes.is_empty() { vec![250, 500, 1000, 2000] } else { sizes };
+    for n in sizes {
+        // A tank of 10 H with a wave of 2 H; free-surface nodes ~ n/2.6 of the total.
+        let nfs = n as f64 / 2.25;
+        let npw = nfs / 5.0;
+        let text = format!(
+            "[tank]\ndepth = 1.0\nlength = 10.0\n[wavemaker.piston]\nstroke = 0.05\nwavelength = 2.0\nramp = 2.0\n[bem]\nnodes_per_wavelength = {npw}\n[output]\nt_end = 10.0\ninterval = 1.0\n"
+        );
+        let case = tank::Case::parse(&text, "bench", &[]).expect("case");
+        let mut sim = bem::Simulation::new(&case, None).expect("sim");
+        let nodes = sim.model_nodes();
+        // Warm up with a step into the motion.
+        let steps = if nodes > 1500 { 2 } else { 5 };
+        let flow = sim.flow().expect("flow");
+        let e = sim.model.energy(&flow);
+        sim.step_from(&flow, &e).expect("step");
+        let t0 = Instant::now();
+        let mut t_solve = 0.0;
+        for _ in 0..steps {
+            let ts = Instant::now();
+            let flow = sim.flow().expect("flow");
+            t_solve += ts.elapsed().as_secs_f64();
+            let e = sim.model.energy(&flow);
+            sim.step_from(&flow, &e).expect("step");
+        }
+        let per = t0.elapsed().as_secs_f64() / steps as f64;
+        println!(
+            "nodes {nodes:5}: {per:.4} s per step (first stage incl. phi_t: {:.4} s), threads {}",
+            t_solve / steps as f64,
+            rayon::current_num_threads()
+        );
+    }
+}
