@@ -310,9 +310,14 @@ impl TankModel {
                 let pr = |i: usize, r: Vec2| {
                     -(df.phi[i] + 0.5 * flow.velocity[i].norm_squared() + self.g * r.y)
                 };
-                let w0 = pr(i0, pa) * b.motion.point_velocity(pa).dot(&n);
-                let w1 = pr(i1, pb) * b.motion.point_velocity(pb).dot(&n);
-                power -= 0.5 * l * (w0 + w1);
+                // p and u_b.n both linear along the element: the product integrated exactly
+                // (the trapezoid rule misses 4% of the hydrostatic power of a flap on 5 elements).
+                let (p0, p1) = (pr(i0, pa), pr(i1, pb));
+                let (u0, u1) = (
+                    b.motion.point_velocity(pa).dot(&n),
+                    b.motion.point_velocity(pb).dot(&n),
+                );
+                power -= l / 6.0 * (2.0 * p0 * u0 + p0 * u1 + p1 * u0 + 2.0 * p1 * u1);
             }
         }
         Energy {
