@@ -10,7 +10,11 @@ fn main() {
         .skip(1)
         .filter_map(|a| a.parse().ok())
         .collect();
-    let sizes = if sizes.is_empty() { vec![250, 500, 1000, 2000] } else { sizes };
+    let sizes = if sizes.is_empty() {
+        vec![250, 500, 1000, 2000]
+    } else {
+        sizes
+    };
     for n in sizes {
         // A tank of 10 H with a wave of 2 H; free-surface nodes ~ n/2.6 of the total.
         let nfs = n as f64 / 2.25;

@@ -248,7 +248,11 @@ mod tests {
             Vec2::new(2.0, 1.0),
             Vec2::new(0.0, 1.0),
         ];
-        for x in [Vec2::new(1.0, 0.5), Vec2::new(1.9, 0.01), Vec2::new(0.001, 0.999)] {
+        for x in [
+            Vec2::new(1.0, 0.5),
+            Vec2::new(1.9, 0.01),
+            Vec2::new(0.001, 0.999),
+        ] {
             let mut sum = 0.0;
             for i in 0..4 {
                 let e = element_integrals(x, pts[i], pts[(i + 1) % 4]);

@@ -24,7 +24,10 @@ pub struct PointValue {
 
 /// Evaluates the flow at interior points (in parallel over the points).
 pub fn evaluate(flow: &Flow, g: Real, points: &[Vec2]) -> Vec<PointValue> {
-    points.par_iter().map(|&x| evaluate_one(flow, g, x)).collect()
+    points
+        .par_iter()
+        .map(|&x| evaluate_one(flow, g, x))
+        .collect()
 }
 
 /// Evaluates the flow at one interior point.

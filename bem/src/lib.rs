@@ -41,6 +41,16 @@ pub enum BemError {
         /// Time (s).
         t: Real,
     },
+    /// The free-surface node next to a wall crossed the wall's node (a corner instability).
+    #[error("the free-surface node next to the wall at x = {x:.4} m, y = {y:.4} m crossed it at t = {t:.4} s (wall-corner instability)")]
+    Corner {
+        /// Time (s).
+        t: Real,
+        /// Wall node x (m).
+        x: Real,
+        /// Wall node y (m).
+        y: Real,
+    },
     /// The case cannot be run by the BEM.
     #[error("case: {0}")]
     Case(String),

@@ -140,7 +140,10 @@ pub fn build(
     let bl = length - bottom_left.x;
     let nb = segments(bl, spacing.bottom);
     for i in 0..nb {
-        points.push(Vec2::new(bottom_left.x + bl * i as Real / nb as Real, -depth));
+        points.push(Vec2::new(
+            bottom_left.x + bl * i as Real / nb as Real,
+            -depth,
+        ));
         side.push(Side::Wall);
         dirichlet.push(false);
     }

@@ -57,7 +57,6 @@ impl System {
                 (i0, i1, b.points[i0], b.points[i1])
             })
             .collect();
-        let t0 = std::time::Instant::now();
         let mut h = vec![0.0; m * m];
         let mut g = vec![0.0; m * 2 * m];
         let row = |i: usize, hrow: &mut [Real], grow: &mut [Real]| {
@@ -92,7 +91,6 @@ impl System {
                 .enumerate()
                 .for_each(|(i, (hrow, grow))| row(i, hrow, grow));
         }
-        let t1 = t0.elapsed();
         let fs_element: Vec<bool> = (0..m).map(|e| b.side[e] == Side::FreeSurface).collect();
         let a = Mat::from_fn(m, m, |i, j| {
             if b.dirichlet[j] {
@@ -113,11 +111,7 @@ impl System {
         let anorm = (0..m)
             .map(|i| (0..m).map(|j| a[(i, j)].abs()).sum::<Real>())
             .fold(0.0, Real::max);
-        let t2 = t0.elapsed();
         let lu = a.partial_piv_lu();
-        if std::env::var_os("BEM_TIMING").is_some() {
-            eprintln!("assembly {t1:?} matrix {t2:?} lu {:?}", t0.elapsed());
-        }
         Self {
             m,
             h,
@@ -248,7 +242,9 @@ mod tests {
                         .abs()
                         .max((sol.q[j][0] - known.q[j][0]).abs())
                         .max((sol.q[j][1] - known.q[j][1]).abs());
-                    let near = (p - Vec2::new(0.0, 0.0)).norm().min((p - Vec2::new(2.0, 0.0)).norm());
+                    let near = (p - Vec2::new(0.0, 0.0))
+                        .norm()
+                        .min((p - Vec2::new(2.0, 0.0)).norm());
                     if near > 0.3 {
                         inner = inner.max(e);
                     } else {
@@ -276,39 +272,14 @@ mod twins {
         let fs: Vec<Vec2> = (0..=30)
             .map(|j| Vec2::new(j as Real / 10.0, 0.05 * (j as Real).sin()))
             .collect();
-        let sp = WallSpacing { vertical: 0.1, bottom: 0.2 };
+        let sp = WallSpacing {
+            vertical: 0.1,
+            bottom: 0.2,
+        };
         let b = build(&fs, 1.0, 3.0, Paddle::Piston, RigidMotion::fixed(), sp);
         let p = System::assemble(&b, true);
         let s = System::assemble(&b, false);
         assert_eq!(p.h, s.h);
         assert_eq!(p.g, s.g);
-    }
-}
-
-#[cfg(test)]
-mod timing {
-    use super::*;
-    use crate::mesh::{build, Paddle, WallSpacing};
-    use tank::wavemaker::RigidMotion;
-    #[test]
-    #[ignore]
-    fn assembly_timing() {
-        let n = 100;
-        let fs: Vec<Vec2> = (0..=n).map(|j| Vec2::new(2.0 * j as Real / n as Real, 0.0)).collect();
-        let sp = WallSpacing { vertical: 0.02, bottom: 0.02 };
-        let b = build(&fs, 1.0, 2.0, Paddle::None, RigidMotion::fixed(), sp);
-        let t = std::time::Instant::now();
-        let sys = System::new(&b);
-        eprintln!("M = {} new: {:?}", b.len(), t.elapsed());
-        let _ = sys;
-        let t = std::time::Instant::now();
-        let a = Mat::<Real>::from_fn(b.len(), b.len(), |i, j| ((i * 7 + j * 3) % 11) as Real + if i == j { 50.0 } else { 0.0 });
-        let t2 = t0.elapsed();
-        let lu = a.partial_piv_lu();
-        if std::env::var_os("BEM_TIMING").is_some() {
-            eprintln!("assembly {t1:?} matrix {t2:?} lu {:?}", t0.elapsed());
-        }
-        eprintln!("lu only: {:?}", t.elapsed());
-        let _ = lu;
     }
 }

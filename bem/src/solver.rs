@@ -110,7 +110,10 @@ impl Simulation {
         // Courant condition on the shortest wave the mesh carries (2 dx, deep water).
         let dt_courant = (PI * dxs / g).sqrt();
         let (mut dt, mut rule) = if dt_courant < dt_period {
-            (dt_courant, format!("Courant sqrt(pi dx/g) with dx = {dxs:.4e} m"))
+            (
+                dt_courant,
+                format!("Courant sqrt(pi dx/g) with dx = {dxs:.4e} m"),
+            )
         } else {
             (dt_period, format!("T/{}", params.steps_per_period))
         };
@@ -158,25 +161,38 @@ impl Simulation {
             self.state = next;
             return Ok(Some(j));
         }
+        if let Some(j) = surface::corner_crossed(&next.nodes) {
+            let p = next.nodes[j];
+            return Err(BemError::Corner {
+                t: self.t,
+                x: p.x,
+                y: p.y,
+            });
+        }
         if self.regrid_every > 0 && self.steps % self.regrid_every as u64 == 0 {
             surface::regrid(&mut next.nodes, &mut next.phi);
         }
         if self.smooth_every > 0 && self.steps % self.smooth_every as u64 == 0 {
             let mut xs: Vec<Real> = next.nodes.iter().map(|p| p.x).collect();
             let mut ys: Vec<Real> = next.nodes.iter().map(|p| p.y).collect();
-            surface::smooth5(&mut xs);
-            surface::smooth5(&mut ys);
-            surface::smooth5(&mut next.phi);
+            use surface::WallSymmetry::{Even, Linear};
+            // eta and phi are even about a fixed vertical wall; x, and everything at a moving paddle, linear.
+            let left = if self.model.paddle == Paddle::None {
+                Even
+            } else {
+                Linear
+            };
+            surface::smooth5_with(&mut xs, [Linear, Linear]);
+            surface::smooth5_with(&mut ys, [left, Even]);
+            surface::smooth5_with(&mut next.phi, [left, Even]);
             for (p, (x, y)) in next.nodes.iter_mut().zip(xs.into_iter().zip(ys)) {
                 *p = Vec2::new(x, y);
             }
         }
         let (h, l) = (self.model.depth, self.model.length);
-        if next
-            .nodes
-            .iter()
-            .any(|p| !p.x.is_finite() || !p.y.is_finite() || p.y <= -h || p.x > l + 1e-9 || p.x < -l)
-            || next.phi.iter().any(|v| !v.is_finite())
+        if next.nodes.iter().any(|p| {
+            !p.x.is_finite() || !p.y.is_finite() || p.y <= -h || p.x > l + 1e-9 || p.x < -l
+        }) || next.phi.iter().any(|v| !v.is_finite())
         {
             return Err(BemError::Diverged { t: self.t });
         }
@@ -273,7 +289,10 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
                     *ts,
                     &xs,
                     &ys,
-                    &format!("BEM-MEL free-surface nodes at t = {:.6} s (requested {ts} s)", sim.t),
+                    &format!(
+                        "BEM-MEL free-surface nodes at t = {:.6} s (requested {ts} s)",
+                        sim.t
+                    ),
                 )?;
                 *done = true;
             }
@@ -294,6 +313,16 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
                     sim.t / tscale
                 );
                 eprintln!("bem: {status}");
+                // The overturning surface itself, for the record.
+                let xs: Vec<Real> = sim.state.nodes.iter().map(|p| p.x).collect();
+                let ys: Vec<Real> = sim.state.nodes.iter().map(|p| p.y).collect();
+                write_surface(
+                    out_dir,
+                    sim.t,
+                    &xs,
+                    &ys,
+                    &format!("BEM-MEL free surface at the stop: {status}"),
+                )?;
                 break;
             }
             Err(e) => {
@@ -314,12 +343,18 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
     put("regrid_every", sim.regrid_every.into());
     put("smooth_every", sim.smooth_every.into());
     put("smoothing", "Longuet-Higgins & Cokelet five-point".into());
-    put("regridding", "clamped cubic spline, uniform arc length".into());
+    put(
+        "regridding",
+        "clamped cubic spline, uniform arc length".into(),
+    );
     put("free_surface_nodes", sim.state.nodes.len().into());
     put("dt_rule", sim.dt_rule.clone().into());
     put("max_relative_volume_drift", max_vol_drift.into());
     put("max_energy_minus_work_m4_s2", max_balance.into());
-    put("energy_units", "per unit width and unit density (m^4/s^2); mass kg/m".into());
+    put(
+        "energy_units",
+        "per unit width and unit density (m^4/s^2); mass kg/m".into(),
+    );
     if let Some(b) = sim.model.beach {
         put("beach_start_m", b.start.into());
         put("beach_nu_max_per_s", b.nu_max.into());

@@ -257,7 +257,8 @@ impl TankModel {
                 let (un, us) = (ub.dot(&n), ub.dot(&t));
                 let grad = ub.dot(&n) * n + phis[k] * t;
                 let phi_sn = mo.omega * zt.dot(&n);
-                let qt = ab.dot(&n) + mo.omega * (ub - grad).dot(&zn) - (un * (-phiss[k]) + us * phi_sn);
+                let qt =
+                    ab.dot(&n) + mo.omega * (ub - grad).dot(&zn) - (un * (-phiss[k]) + us * phi_sn);
                 // The paddle elements are pp[k] -> pp[k+1].
                 if k + 1 < pp.len() {
                     known.q[pp[k]][0] = qt;
@@ -344,7 +345,12 @@ impl TankModel {
                 .zip(&f.node_rate)
                 .map(|(x, v)| x + h * v)
                 .collect(),
-            phi: s.phi.iter().zip(&f.phi_rate).map(|(p, r)| p + h * r).collect(),
+            phi: s
+                .phi
+                .iter()
+                .zip(&f.phi_rate)
+                .map(|(p, r)| p + h * r)
+                .collect(),
         };
         let s2 = add(state, first, 0.5 * dt);
         let k2 = self.evaluate(t + 0.5 * dt, &s2, false)?;
@@ -356,9 +362,15 @@ impl TankModel {
         let mut out = state.clone();
         for j in 0..n {
             out.nodes[j] += dt / 6.0
-                * (first.node_rate[j] + 2.0 * k2.node_rate[j] + 2.0 * k3.node_rate[j] + k4.node_rate[j]);
+                * (first.node_rate[j]
+                    + 2.0 * k2.node_rate[j]
+                    + 2.0 * k3.node_rate[j]
+                    + k4.node_rate[j]);
             out.phi[j] += dt / 6.0
-                * (first.phi_rate[j] + 2.0 * k2.phi_rate[j] + 2.0 * k3.phi_rate[j] + k4.phi_rate[j]);
+                * (first.phi_rate[j]
+                    + 2.0 * k2.phi_rate[j]
+                    + 2.0 * k3.phi_rate[j]
+                    + k4.phi_rate[j]);
         }
         self.pin_ends(t + dt, &mut out.nodes);
         Ok(out)

@@ -180,26 +180,59 @@ pub fn regrid(p: &mut [Vec2], phi: &mut [Real]) {
     }
 }
 
+/// How the five-point filter is extended past an end node (on a wall).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WallSymmetry {
+    /// Leave the node next to the wall alone.
+    None,
+    /// Mirror: f_{-1} = f_1 (eta and phi at a fixed vertical wall, where d/dx = 0).
+    Even,
+    /// Linear extrapolation: f_{-1} = 2 f_0 - f_1 (x at any wall; everything at a moving paddle).
+    Linear,
+}
+
 /// The five-point smoothing of Longuet-Higgins & Cokelet (1976),
 /// f_j <- (-f_{j-2} + 4 f_{j-1} + 10 f_j + 4 f_{j+1} - f_{j+2})/16, at the
-/// interior nodes j = 2 .. n-3 (the two nodes next to each end are left alone).
-pub fn smooth5(f: &mut [Real]) {
+/// interior nodes j = 2 .. n-3; at the nodes next to the ends the stencil is
+/// completed by the wall symmetry of each end; the end nodes stay as they are.
+pub fn smooth5_with(f: &mut [Real], ends: [WallSymmetry; 2]) {
     let n = f.len();
     if n < 5 {
         return;
     }
     let old = f.to_vec();
+    let filt = |a: Real, b: Real, c: Real, d: Real, e: Real| {
+        (-a + 4.0 * b + 10.0 * c + 4.0 * d - e) / 16.0
+    };
     for j in 2..n - 2 {
-        f[j] = (-old[j - 2] + 4.0 * old[j - 1] + 10.0 * old[j] + 4.0 * old[j + 1] - old[j + 2])
-            / 16.0;
+        f[j] = filt(old[j - 2], old[j - 1], old[j], old[j + 1], old[j + 2]);
     }
+    let ghost = |sym: WallSymmetry, f0: Real, f1: Real| match sym {
+        WallSymmetry::Even => Some(f1),
+        WallSymmetry::Linear => Some(2.0 * f0 - f1),
+        WallSymmetry::None => None,
+    };
+    if let Some(g) = ghost(ends[0], old[0], old[1]) {
+        f[1] = filt(g, old[0], old[1], old[2], old[3]);
+    }
+    if let Some(g) = ghost(ends[1], old[n - 1], old[n - 2]) {
+        f[n - 2] = filt(old[n - 4], old[n - 3], old[n - 2], old[n - 1], g);
+    }
+}
+
+/// The five-point smoothing with the nodes next to the ends left alone.
+pub fn smooth5(f: &mut [Real]) {
+    smooth5_with(f, [WallSymmetry::None; 2]);
 }
 
 /// The first free-surface chord whose tangent is within `tol` of vertical or
 /// reversed (x_{j+1} - x_j <= tol |p_{j+1} - p_j|), i.e. an overturning crest;
 /// returns the crest node (the highest node within two chords).
+///
+/// The two chords touching the walls are not looked at: a reversal there is a
+/// failure of the wall corner (see [`corner_crossed`]), not a breaking crest.
 pub fn overturning(p: &[Vec2], tol: Real) -> Option<usize> {
-    for j in 0..p.len().saturating_sub(1) {
+    for j in 1..p.len().saturating_sub(2) {
         let d = p[j + 1] - p[j];
         if d.x <= tol * d.norm() {
             let lo = j.saturating_sub(2);
@@ -214,6 +247,18 @@ pub fn overturning(p: &[Vec2], tol: Real) -> Option<usize> {
         }
     }
     None
+}
+
+/// Whether a node next to a wall has crossed the wall's node (a reversed end chord).
+pub fn corner_crossed(p: &[Vec2]) -> Option<usize> {
+    let n = p.len();
+    if p[1].x <= p[0].x {
+        Some(0)
+    } else if p[n - 1].x <= p[n - 2].x {
+        Some(n - 1)
+    } else {
+        None
+    }
 }
 
 /// eta(x) on the free surface by linear interpolation between nodes (the first
@@ -264,9 +309,16 @@ mod tests {
     #[test]
     fn smoothing_removes_the_sawtooth_and_keeps_a_long_wave() {
         let n = 40;
-        let mut f: Vec<Real> = (0..n).map(|j| if j % 2 == 0 { 1.0 } else { -1.0 }).collect();
+        let mut f: Vec<Real> = (0..n)
+            .map(|j| if j % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
         smooth5(&mut f);
         assert!(f[2..n - 2].iter().all(|v| v.abs() < 1e-12));
+        let mut h: Vec<Real> = (0..n)
+            .map(|j| if j % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
+        smooth5_with(&mut h, [WallSymmetry::Even; 2]);
+        assert!(h[1..n - 1].iter().all(|v| v.abs() < 1e-12));
         // A wave of 40 nodes per wavelength: response (10 + 8 cos t - 2 cos 2t)/16.
         let th = 2.0 * std::f64::consts::PI / 40.0;
         let mut g: Vec<Real> = (0..n).map(|j| (th * j as Real).cos()).collect();

@@ -111,6 +111,8 @@ fn interior_velocity_near_the_boundary_exact_data() {
 fn interior_velocity_near_the_boundary_solved_data() {
     let (f, h) = flow(true);
     let (eu, ep) = max_error(&f, h);
-    eprintln!("interior (solved boundary data): velocity error {eu:.2e} of max, phi error {ep:.2e}");
+    eprintln!(
+        "interior (solved boundary data): velocity error {eu:.2e} of max, phi error {ep:.2e}"
+    );
     assert!(eu < 1e-3, "{eu:.3e}");
 }

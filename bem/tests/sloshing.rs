@@ -54,13 +54,27 @@ fn linear_sloshing_period_amplitude_and_conservation() {
     let (omega, loss, r) = measure(&c, 10.0);
     let omega0 = theory::omega_from_wavelength(l, h, 9.81);
     let err = (omega - omega0).abs() / omega0;
-    eprintln!("sloshing: omega {omega:.6} vs {omega0:.6} (rel {err:.2e}), amplitude loss {loss:.2e}");
+    eprintln!(
+        "sloshing: omega {omega:.6} vs {omega0:.6} (rel {err:.2e}), amplitude loss {loss:.2e}"
+    );
     assert!(err < 2e-3, "period error {err:.3e}");
     assert!(loss.abs() < 5e-3, "amplitude loss {loss:.3e}");
     let v0 = r.volume[0];
-    let dv = r.volume.iter().map(|v| (v - v0).abs() / v0).fold(0.0, f64::max);
-    let e: Vec<f64> = r.kinetic.iter().zip(&r.potential).map(|(k, p)| k + p).collect();
-    let de = e.iter().map(|v| (v - e[0]).abs() / e[0]).fold(0.0, f64::max);
+    let dv = r
+        .volume
+        .iter()
+        .map(|v| (v - v0).abs() / v0)
+        .fold(0.0, f64::max);
+    let e: Vec<f64> = r
+        .kinetic
+        .iter()
+        .zip(&r.potential)
+        .map(|(k, p)| k + p)
+        .collect();
+    let de = e
+        .iter()
+        .map(|v| (v - e[0]).abs() / e[0])
+        .fold(0.0, f64::max);
     eprintln!("sloshing: max volume drift {dv:.2e}, max energy drift {de:.2e}");
     assert!(dv < 1e-5, "volume drift {dv:.3e}");
     assert!(de < 1e-2, "energy drift {de:.3e}");
@@ -75,7 +89,9 @@ fn shift(kh: f64, ka: f64, npw: f64, periods: f64) -> (f64, f64) {
     let a = ka / k;
     let (w_lin, _, _) = measure(&standing(h, l, 1e-3 * a, npw, 80.0), periods);
     let (w_nl, _, _) = measure(&standing(h, l, a, npw, 80.0), periods);
-    let theory = theory::tadjbakhsh_keller_omega(k, h, a, 9.81) / theory::omega_from_wavelength(l, h, 9.81) - 1.0;
+    let theory = theory::tadjbakhsh_keller_omega(k, h, a, 9.81)
+        / theory::omega_from_wavelength(l, h, 9.81)
+        - 1.0;
     ((w_nl - w_lin) / w_lin, theory)
 }
 
@@ -83,7 +99,10 @@ fn shift(kh: f64, ka: f64, npw: f64, periods: f64) -> (f64, f64) {
 #[test]
 fn nonlinear_standing_wave_deep_matches_tadjbakhsh_keller() {
     let (s, th) = shift(std::f64::consts::PI, 0.2, 40.0, 6.0);
-    eprintln!("TK kH = pi, ka = 0.2: measured shift {s:.4e}, theory {th:.4e}, ratio {:.3}", s / th);
+    eprintln!(
+        "TK kH = pi, ka = 0.2: measured shift {s:.4e}, theory {th:.4e}, ratio {:.3}",
+        s / th
+    );
     assert!((s - th).abs() < 0.2 * th.abs(), "shift {s:.4e} vs {th:.4e}");
 }
 
@@ -91,6 +110,9 @@ fn nonlinear_standing_wave_deep_matches_tadjbakhsh_keller() {
 #[test]
 fn nonlinear_standing_wave_shallow_has_theory_sign() {
     let (s, th) = shift(0.8, 0.1, 40.0, 5.0);
-    eprintln!("TK kH = 0.8, ka = 0.1: measured shift {s:.4e}, theory {th:.4e}, ratio {:.3}", s / th);
+    eprintln!(
+        "TK kH = 0.8, ka = 0.1: measured shift {s:.4e}, theory {th:.4e}, ratio {:.3}",
+        s / th
+    );
     assert!(th > 0.0 && s > 0.0, "shift {s:.4e} vs {th:.4e}");
 }

@@ -57,7 +57,9 @@ interval = 1000.0
         let mut hs = Vec::new();
         for w in up.windows(2).filter(|w| w[0] >= t1 && w[1] <= t2) {
             let seg = r.t.iter().zip(p).filter(|(t, _)| **t >= w[0] && **t < w[1]);
-            let (lo, hi) = seg.fold((f64::MAX, f64::MIN), |(lo, hi), (_, v)| (lo.min(*v), hi.max(*v)));
+            let (lo, hi) = seg.fold((f64::MAX, f64::MIN), |(lo, hi), (_, v)| {
+                (lo.min(*v), hi.max(*v))
+            });
             hs.push(hi - lo);
         }
         assert!(hs.len() >= 2, "fewer than two waves in the window");
@@ -69,10 +71,19 @@ interval = 1000.0
         let p = &r.probes[1];
         let up = common::up_crossings(&r.t, p);
         for w in up.windows(2) {
-            let seg: Vec<f64> = r.t.iter().zip(p).filter(|(t, _)| **t >= w[0] && **t < w[1]).map(|(_, v)| *v).collect();
+            let seg: Vec<f64> =
+                r.t.iter()
+                    .zip(p)
+                    .filter(|(t, _)| **t >= w[0] && **t < w[1])
+                    .map(|(_, v)| *v)
+                    .collect();
             let hmax = seg.iter().cloned().fold(f64::MIN, f64::max);
             let hmin = seg.iter().cloned().fold(f64::MAX, f64::min);
-            eprintln!("  t = {:.2} (T = {period:.3}, window {t1:.2}..{t2:.2}): H = {:.5}", w[0], hmax - hmin);
+            eprintln!(
+                "  t = {:.2} (T = {period:.3}, window {t1:.2}..{t2:.2}): H = {:.5}",
+                w[0],
+                hmax - hmin
+            );
         }
     }
     let biesel = sim
@@ -106,7 +117,8 @@ interval = 1000.0
 
 fn check(kind: &str) {
     let mut bad = Vec::new();
-    let khs: Vec<f64> = std::env::var("BEM_KH").map_or(vec![0.5, 1.0, 2.0, 3.0], |v| vec![v.parse().expect("kh")]);
+    let khs: Vec<f64> =
+        std::env::var("BEM_KH").map_or(vec![0.5, 1.0, 2.0, 3.0], |v| vec![v.parse().expect("kh")]);
     for kh in khs {
         let npw = if kh < 1.0 { 25.0 } else { 25.0 };
         let (ratio, bal) = paddle_run(kind, kh, 0.02, npw);

@@ -69,7 +69,11 @@ pub fn extrema(t: &[f64], f: &[f64]) -> Vec<(f64, f64)> {
         let (a, b, c) = (f[i - 1], f[i], f[i + 1]);
         if (b > a && b >= c) || (b < a && b <= c) {
             let den = a - 2.0 * b + c;
-            let s = if den.abs() > 0.0 { 0.5 * (a - c) / den } else { 0.0 };
+            let s = if den.abs() > 0.0 {
+                0.5 * (a - c) / den
+            } else {
+                0.0
+            };
             let h = t[i + 1] - t[i];
             out.push((t[i] + s * h, b - 0.25 * (a - c) * s));
         }
