@@ -25,7 +25,7 @@ fn main() {
                 break;
             }
         };
-        let e = sim.model.energy(&f);
+        let _monitors = sim.model.energy(&f);
         if sim.t >= next {
             next += 0.5;
             let n = &sim.state.nodes;
@@ -48,7 +48,7 @@ fn main() {
                 n[0].y
             );
         }
-        match sim.step_from(&f, &e) {
+        match sim.step_from(&f) {
             Ok(None) => {}
             Ok(Some(j)) => {
                 println!("overturn at {:?} t {}", sim.state.nodes[j], sim.t);

@@ -28,16 +28,16 @@ fn main() {
         // Warm up with a step into the motion.
         let steps = if nodes > 1500 { 2 } else { 5 };
         let flow = sim.flow().expect("flow");
-        let e = sim.model.energy(&flow);
-        sim.step_from(&flow, &e).expect("step");
+        let _monitors = sim.model.energy(&flow);
+        sim.step_from(&flow).expect("step");
         let t0 = Instant::now();
         let mut t_solve = 0.0;
         for _ in 0..steps {
             let ts = Instant::now();
             let flow = sim.flow().expect("flow");
             t_solve += ts.elapsed().as_secs_f64();
-            let e = sim.model.energy(&flow);
-            sim.step_from(&flow, &e).expect("step");
+            let _monitors = sim.model.energy(&flow);
+            sim.step_from(&flow).expect("step");
         }
         let per = t0.elapsed().as_secs_f64() / steps as f64;
         println!(

@@ -159,7 +159,8 @@ impl System {
             let r = (ax[(i, 0)] - rhs[i]).abs();
             xmax = xmax.max(x[(i, 0)].abs());
             bmax = bmax.max(rhs[i].abs());
-            if !(r <= worst.1) {
+            // NaN residuals win, so that a NaN solution names its node.
+            if r.is_nan() || r > worst.1 {
                 worst = (i, r);
             }
         }

@@ -76,7 +76,7 @@ impl Simulation {
             vertical: dxs.min(h / 10.0),
             bottom: dxs * params.bottom_coarsening,
         };
-        let beach = (params.beach_length > 0.0).then(|| Beach {
+        let beach = (params.beach_length > 0.0).then_some(Beach {
             start: len - params.beach_length,
             nu_max: params.beach_strength * omega,
         });
@@ -150,10 +150,7 @@ impl Simulation {
 
     /// Takes one step from the flow `first` already evaluated at the current time;
     /// returns the node index of an overturning crest if one appeared.
-    pub fn step_from(&mut self, first: &Flow, energy: &Energy) -> Result<Option<usize>, BemError> {
-        if let Some(p) = self.last_power {
-            let _ = p;
-        }
+    pub fn step_from(&mut self, first: &Flow) -> Result<Option<usize>, BemError> {
         let mut next = self.model.rk4_step(self.t, self.dt, &self.state, first)?;
         self.steps += 1;
         self.t += self.dt;
@@ -197,7 +194,6 @@ impl Simulation {
             return Err(BemError::Diverged { t: self.t });
         }
         self.state = next;
-        let _ = energy;
         Ok(None)
     }
 
@@ -219,7 +215,7 @@ impl Simulation {
             if self.t >= t_end - 1e-9 * self.dt {
                 return Ok((e, None));
             }
-            if let Some(j) = self.step_from(&flow, &e)? {
+            if let Some(j) = self.step_from(&flow)? {
                 return Ok((e, Some(j)));
             }
         }
@@ -250,7 +246,6 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
     let mut e0: Option<Real> = None;
     let mut max_vol_drift: Real = 0.0;
     let mut max_balance: Real = 0.0;
-    let nodes_total;
     let mut failure: Option<BemError> = None;
     loop {
         let flow = match sim.flow() {
@@ -303,7 +298,7 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
         if sim.t >= t_end - 1e-9 * sim.dt {
             break;
         }
-        match sim.step_from(&flow, &en) {
+        match sim.step_from(&flow) {
             Ok(None) => {}
             Ok(Some(j)) => {
                 let p = sim.state.nodes[j];
@@ -331,7 +326,7 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
             }
         }
     }
-    nodes_total = sim.model_nodes();
+    let nodes_total = sim.model_nodes();
     if let Some(e) = &failure {
         status = format!("stopped: {e}");
     }

@@ -173,6 +173,7 @@ impl TankModel {
             };
         }
         // Velocity at solid points (used by interior evaluation near the walls).
+        #[allow(clippy::needless_range_loop)]
         for p in 0..m {
             if b.dirichlet[p] {
                 continue;

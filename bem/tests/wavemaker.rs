@@ -120,7 +120,7 @@ fn check(kind: &str) {
     let khs: Vec<f64> =
         std::env::var("BEM_KH").map_or(vec![0.5, 1.0, 2.0, 3.0], |v| vec![v.parse().expect("kh")]);
     for kh in khs {
-        let npw = if kh < 1.0 { 25.0 } else { 25.0 };
+        let npw = 25.0;
         let (ratio, bal) = paddle_run(kind, kh, 0.02, npw);
         if (ratio - 1.0).abs() > 0.03 {
             bad.push(format!("kH = {kh}: H/H_Biesel = {ratio:.4}"));

@@ -45,7 +45,7 @@ pub fn record(sim: &mut Simulation, t_end: f64, xs: &[f64]) -> Record {
         if sim.t >= t_end - 1e-9 {
             return r;
         }
-        let br = sim.step_from(&flow, &e).expect("step");
+        let br = sim.step_from(&flow).expect("step");
         assert!(br.is_none(), "unexpected overturning at t = {}", sim.t);
     }
 }
