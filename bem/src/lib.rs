@@ -5,6 +5,32 @@
 //!
 //! Units: SI. Energies are per unit width and unit density (m^4/s^2), the same
 //! convention as the SPH; mass is rho times the volume per unit width (kg/m).
+//!
+//! * [`green`]: G = -ln r/(2 pi); analytic integrals on the element touching the
+//!   collocation point, Gauss-Legendre (2/4/8 points) with adaptive subdivision elsewhere.
+//! * [`mesh`]: the counter-clockwise boundary (bottom, end wall, free surface,
+//!   paddle, wall below a raised hinge); phi one value per point, dphi/dn per element
+//!   end (every corner a double node); the free-surface end nodes pinned to the walls.
+//! * [`solve`]: collocation, c from the rigid mode (row sums of H zero), dense
+//!   assembly (rayon over rows from 400 nodes, a serial twin below), faer LU with
+//!   partial pivoting, residual check naming the worst node, any number of
+//!   right-hand sides on one factorization (phi, then phi_t).
+//! * [`stepping`]: MEL free-surface conditions, RK4 (four assemblies per step),
+//!   the phi_t problem (paddle acceleration and rotation terms), Bernoulli
+//!   pressure, power of the paddle, energy and volume monitors, the damping beach.
+//! * [`surface`]: five-point derivatives, clamped-spline regridding, the
+//!   Longuet-Higgins & Cokelet smoothing, overturning detection.
+//! * [`interior`]: phi, velocity and pressure inside, with adaptive subdivision and
+//!   subtraction of the nearest node's linear field.
+//! * [`solver`]: [`Simulation`] (set-up from a case, stepping) and the run loop
+//!   behind [`run_case`].
+//!
+//! Time scheme: RK4 (Grilli's second-order Taylor scheme was not implemented,
+//! so the two were not compared). Measured (`--example time_accuracy`): linear
+//! sloshing over 10 periods at 40 nodes per wavelength has a frequency error of
+//! +9.89e-4 at 30 steps per period (0.8 s), +9.84e-4 at 60 (2.1 s), +1.02e-3 at
+//! 120 (4.4 s): the time error is below 5e-5 from 30 steps per period, the
+//! error is the mesh's; at 15 steps per period the error is +7.5e-4 (0.5 s).
 
 #![warn(missing_docs)]
 
