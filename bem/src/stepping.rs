@@ -167,7 +167,25 @@ impl TankModel {
                 } else {
                     (b.normal((p + m - 1) % m), field.q[(p + m - 1) % m][1])
                 };
-                solve2(nw, qw, nj, qn)
+                if j == 0 && self.paddle != Paddle::None && 4.0 * self.spacing.vertical <= 0.3 * self.depth {
+                    // At the moving paddle the collocated dphi/dn of the free surface (first-order
+                    // accurate at a double node) drives the corner unstable on fine meshes
+                    // (DW_03 at 120 nodes per wavelength blew up at t = 1.8 s; DW_04 at 40 at
+                    // t = 1.9 s): there the along-wall velocity is taken from the wall's own phi
+                    // (five points from the corner). On coarse paddles (stencil longer than
+                    // 0.3 H) that stencil is the less accurate one (a flap hinged at 0.5 H,
+                    // kH = 0.5: H/H_Biesel 1.15 against 1.01), so the collocated value is kept.
+                    let step = if j == 0 { 1 } else { m - 1 };
+                    let idx: Vec<usize> = (0..5).map(|k| (p + k * step) % m).collect();
+                    let pts: Vec<Vec2> = idx.iter().map(|&i| b.points[i]).collect();
+                    let ph: Vec<Real> = idx.iter().map(|&i| field.phi[i]).collect();
+                    let sw = surface::arc_length(&pts);
+                    let d = surface::derivative(&sw, &ph)[0];
+                    let tw = (pts[1] - pts[0]).normalize();
+                    qw * nw + d * tw
+                } else {
+                    solve2(nw, qw, nj, qn)
+                }
             } else {
                 qn * nj + phis[j] * tj
             };
