@@ -167,7 +167,10 @@ impl TankModel {
                 } else {
                     (b.normal((p + m - 1) % m), field.q[(p + m - 1) % m][1])
                 };
-                if j == 0 && self.paddle != Paddle::None && 4.0 * self.spacing.vertical <= 0.3 * self.depth {
+                if j == 0
+                    && self.paddle != Paddle::None
+                    && 4.0 * self.spacing.vertical <= 0.3 * self.depth
+                {
                     // At the moving paddle the collocated dphi/dn of the free surface (first-order
                     // accurate at a double node) drives the corner unstable on fine meshes
                     // (DW_03 at 120 nodes per wavelength blew up at t = 1.8 s; DW_04 at 40 at

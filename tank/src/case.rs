@@ -696,7 +696,11 @@ impl Case {
                 ));
             }
             if !b.beach_strength.is_finite() || b.beach_strength < 0.0 {
-                return Err(bad("bem.beach_strength", b.beach_strength, "must be zero or positive"));
+                return Err(bad(
+                    "bem.beach_strength",
+                    b.beach_strength,
+                    "must be zero or positive",
+                ));
             }
         }
         let o = &self.output;
