@@ -1,1 +1,115 @@
-//! The BEM-MEL solver (DESIGN section 5). Not yet built: see issue 3.
+//! The BEM-MEL solver (DESIGN section 5): fully nonlinear 2D potential flow in a
+//! wave tank, boundary elements (straight elements, linear phi and dphi/dn,
+//! double nodes at corners) and a mixed Eulerian-Lagrangian free surface
+//! stepped with RK4.
+//!
+//! Units: SI. Energies are per unit width and unit density (m^4/s^2), the same
+//! convention as the SPH; mass is rho times the volume per unit width (kg/m).
+//!
+//! * [`green`]: G = -ln r/(2 pi); analytic integrals on the element touching the
+//!   collocation point, Gauss-Legendre (2/4/8 points) with adaptive subdivision elsewhere.
+//! * [`mesh`]: the counter-clockwise boundary (bottom, end wall, free surface,
+//!   paddle, wall below a raised hinge); phi one value per point, dphi/dn per element
+//!   end (every corner a double node); the free-surface end nodes pinned to the walls.
+//! * [`solve`]: collocation, c from the rigid mode (row sums of H zero), dense
+//!   assembly (rayon over rows from 400 nodes, a serial twin below), faer LU with
+//!   partial pivoting, residual check naming the worst node, any number of
+//!   right-hand sides on one factorization (phi, then phi_t).
+//! * [`stepping`]: MEL free-surface conditions, RK4 (four assemblies per step),
+//!   the phi_t problem (paddle acceleration and rotation terms), Bernoulli
+//!   pressure, power of the paddle, energy and volume monitors, the damping beach.
+//! * [`surface`]: five-point derivatives, clamped-spline regridding, the
+//!   Longuet-Higgins & Cokelet smoothing, overturning detection.
+//! * [`interior`]: phi, velocity and pressure inside, with adaptive subdivision and
+//!   subtraction of the nearest node's linear field.
+//! * [`solver`]: [`Simulation`] (set-up from a case, stepping) and the run loop
+//!   behind [`run_case`].
+//!
+//! Time scheme: RK4 (Grilli's second-order Taylor scheme was not implemented,
+//! so the two were not compared). Measured (`--example time_accuracy`): linear
+//! sloshing over 10 periods at 40 nodes per wavelength has a frequency error of
+//! +9.89e-4 at 30 steps per period (0.8 s), +9.84e-4 at 60 (2.1 s), +1.02e-3 at
+//! 120 (4.4 s): the time error is below 5e-5 from 30 steps per period, the
+//! error is the mesh's; at 15 steps per period the error is +7.5e-4 (0.5 s).
+
+#![warn(missing_docs)]
+
+pub mod green;
+pub mod interior;
+pub mod mesh;
+pub mod solve;
+pub mod solver;
+pub mod stepping;
+pub mod surface;
+
+use tank::math::Real;
+
+pub use solver::Simulation;
+
+/// What can go wrong in a BEM run.
+#[derive(Debug, thiserror::Error)]
+pub enum BemError {
+    /// The collocation system is singular or ill-conditioned (faer's LU gave NaN or a large residual).
+    #[error("singular or ill-conditioned boundary system: relative residual {residual:.2e} at node {node} (x = {x:.4} m, y = {y:.4} m)")]
+    Singular {
+        /// Row (boundary point) with the largest residual.
+        node: usize,
+        /// Its x (m).
+        x: Real,
+        /// Its y (m).
+        y: Real,
+        /// Relative residual |Ax - b| / (|A||x| + |b|).
+        residual: Real,
+    },
+    /// The free surface became non-finite.
+    #[error("the free surface became non-finite at t = {t:.4} s")]
+    Diverged {
+        /// Time (s).
+        t: Real,
+    },
+    /// The free-surface node next to a wall crossed the wall's node (a corner instability).
+    #[error("the free-surface node next to the wall at x = {x:.4} m, y = {y:.4} m crossed it at t = {t:.4} s (wall-corner instability)")]
+    Corner {
+        /// Time (s).
+        t: Real,
+        /// Wall node x (m).
+        x: Real,
+        /// Wall node y (m).
+        y: Real,
+    },
+    /// The case cannot be run by the BEM.
+    #[error("case: {0}")]
+    Case(String),
+    /// An output file could not be written.
+    #[error("output: {0}")]
+    Io(#[from] std::io::Error),
+}
+
+/// Options of a run given by the caller (the CLI).
+#[derive(Default)]
+pub struct RunOptions {
+    /// Free-surface nodes per wavelength; overrides the case's `bem.nodes_per_wavelength`.
+    pub resolution: Option<f64>,
+    /// End time (s); overrides the case's `output.t_end`.
+    pub t_end: Option<f64>,
+    /// Threads (informational: the run uses rayon's current pool, which the caller sets).
+    pub threads: usize,
+    /// Called after every step with the simulated time (s).
+    pub progress: Option<Box<dyn Fn(f64) + Send + Sync>>,
+}
+
+/// Runs a case with the BEM-MEL solver, writing into `out_dir` (which exists):
+/// `probes.csv` (t, eta in m per probe, one row per `output.interval`),
+/// `energy.csv` (t, kinetic, potential, total per unit width and density in
+/// m^4/s^2, mass in kg/m, work in m^4/s^2), `surface/<time>.csv` at the requested
+/// snapshots and `summary.json`. A detected overturning crest stops the run
+/// cleanly and is returned as `Ok` with status "stopped: overturning at x/H = ..,
+/// t sqrt(g/H) = ..". A failure writes summary.json with status "stopped: <error>"
+/// and returns the error.
+pub fn run_case(
+    case: &tank::Case,
+    opts: &RunOptions,
+    out_dir: &std::path::Path,
+) -> Result<tank::output::Summary, BemError> {
+    solver::run(case, opts, out_dir)
+}
