@@ -263,7 +263,6 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 SolverChoice::Sph if case.wavemaker.is_some() => Some(
                     "moving wave makers in the SPH are not built yet (issue 4); run a closed tank",
                 ),
-                SolverChoice::Bem => Some("the BEM-MEL solver is not built yet (issue 3)"),
                 SolverChoice::Coupled => Some("the coupled solver is not built yet (issue 5)"),
                 _ => None,
             };

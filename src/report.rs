@@ -111,32 +111,48 @@ pub fn run_one(
     out: &Path,
     verbose: bool,
 ) -> Result<ExitCode> {
+    let bar = indicatif::ProgressBar::new(1000);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% t = {msg} ETA {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let t_end = case.output.t_end;
+    let b = bar.clone();
+    let progress: Box<dyn Fn(f64) + Send + Sync> = Box::new(move |t| {
+        b.set_position((1000.0 * t / t_end) as u64);
+        b.set_message(format!("{t:.3} s"));
+    });
     let summary = match solver {
         SolverChoice::Sph => {
-            let bar = indicatif::ProgressBar::new(1000);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% t = {msg} ETA {eta}",
-                )
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            let t_end = case.output.t_end;
-            let b = bar.clone();
             let opts = sph::run::RunOptions {
                 threads,
-                progress: Some(Box::new(move |t| {
-                    b.set_position((1000.0 * t / t_end) as u64);
-                    b.set_message(format!("{t:.3} s"));
-                })),
+                progress: Some(progress),
                 ..Default::default()
             };
             let r = pool.install(|| sph::run::run_case(case, &opts, out));
             bar.finish_and_clear();
             r.with_context(|| format!("running {} with the SPH", case.name))?
         }
-        SolverChoice::Bem | SolverChoice::Coupled => {
-            anyhow::bail!("--solver {solver:?} is not built yet")
+        SolverChoice::Bem => {
+            let opts = bem::RunOptions {
+                threads,
+                progress: Some(progress),
+                ..Default::default()
+            };
+            let r = pool.install(|| bem::run_case(case, &opts, out));
+            bar.finish_and_clear();
+            // A failure has written summary.json with "stopped: <error>" already.
+            r.with_context(|| {
+                format!(
+                    "running {} with the BEM (outputs up to the failure are in {})",
+                    case.name,
+                    out.display()
+                )
+            })?
         }
+        SolverChoice::Coupled => anyhow::bail!("--solver coupled is not built yet (issue 5)"),
     };
     if verbose {
         println!("{}", closing_paragraph(&summary, out));
@@ -155,9 +171,26 @@ fn closing_paragraph(s: &Summary, out: &Path) -> String {
         (_, Some(n)) => format!("{n} nodes"),
         _ => String::new(),
     };
+    let cost = match (s.particles, s.nodes) {
+        (Some(_), _) => format!("{:.3} us per particle-step", get("us_per_particle_step")),
+        _ => format!("{:.4} s per step", s.wall_time / (s.steps.max(1) as Real)),
+    };
+    let drifts = if s.particles.is_some() {
+        format!(
+            "mass drift {:.2e}, energy change {:.3e}",
+            get("mass_drift"),
+            get("energy_change")
+        )
+    } else {
+        format!(
+            "largest volume drift {:.2e}, largest |E - E0 - W| {:.3e} m^4/s^2",
+            get("max_relative_volume_drift"),
+            get("max_energy_minus_work_m4_s2")
+        )
+    };
     format!(
         "{} ({}, {what}, resolution {}): {} at t = {:.4} s after {} steps of {:.4e} s in {:.2} s wall time on {} threads; \
-         {:.3} us per particle-step; mass drift {:.2e}, energy change {:.3e}. Outputs in {}.",
+         {cost}; {drifts}. Outputs in {}.",
         s.case,
         s.solver,
         s.resolution,
@@ -167,9 +200,6 @@ fn closing_paragraph(s: &Summary, out: &Path) -> String {
         s.dt,
         s.wall_time,
         s.threads,
-        get("us_per_particle_step"),
-        get("mass_drift"),
-        get("energy_change"),
         out.display()
     )
 }

@@ -98,7 +98,10 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     let e1 = solver.kinetic_energy() + solver.potential_energy();
     let wall = start.elapsed().as_secs_f64();
     // Solver::from_case has refused a case without [sph].
-    let sp = case.sph.clone().ok_or_else(|| SphError::Unsupported { field: "sph".into(), reason: "the case has no [sph] section".into() })?;
+    let sp = case.sph.clone().ok_or_else(|| SphError::Unsupported {
+        field: "sph".into(),
+        reason: "the case has no [sph] section".into(),
+    })?;
     let mut extra = serde_json::Map::new();
     let n = solver.particles();
     let us = if solver.steps > 0 {
