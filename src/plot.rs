@@ -51,11 +51,11 @@ pub fn line_figure(
     let png = base.with_extension("png");
     let svg = base.with_extension("svg");
     {
-        let root = BitMapBackend::new(&png, (900, 560)).into_drawing_area();
+        let root = BitMapBackend::new(&png, (800, 500)).into_drawing_area();
         draw(root, title, xlabel, ylabel, series, log_y)?;
     }
     {
-        let root = SVGBackend::new(&svg, (900, 560)).into_drawing_area();
+        let root = SVGBackend::new(&svg, (800, 500)).into_drawing_area();
         draw(root, title, xlabel, ylabel, series, log_y)?;
     }
     Ok(())

@@ -304,16 +304,53 @@ fn run_standing(
     threads: usize,
 ) -> Result<StandingRun> {
     std::fs::create_dir_all(out)?;
-    let opts = sph::run::RunOptions {
-        threads,
-        ..Default::default()
+    // A completed run of the same case (H/dx, amplitude, t_end, alpha in
+    // `report-key.txt`) in `out` is reused, so that a report can be extended (a
+    // larger --max-resolution) without redoing what it has.
+    let sp = case.sph.as_ref().context("the standing wave has [sph]")?;
+    let amplitude = match &case.initial {
+        Some(tank::case::InitialCondition::StandingWave(w)) => w.amplitude,
+        None => 0.0,
     };
-    eprintln!("  running {label} ...");
-    let summary = pool.install(|| sph::run::run_case(case, &opts, out))?;
+    let key = [sp.resolution, amplitude, case.output.t_end, sp.alpha];
+    let key_file = out.join("report-key.txt");
+    let previous: Option<Summary> = std::fs::read_to_string(out.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok());
+    let same_case = std::fs::read_to_string(&key_file).is_ok_and(|t| {
+        let v: Vec<Real> = t
+            .split_whitespace()
+            .filter_map(|x| x.parse().ok())
+            .collect();
+        v.len() == key.len()
+            && v.iter()
+                .zip(&key)
+                .all(|(a, b)| (a - b).abs() <= 1e-9 * b.abs().max(1e-12))
+    });
+    let summary = match previous {
+        Some(s) if same_case && s.status == "completed" => {
+            eprintln!("  reusing {label} from {}", out.display());
+            s
+        }
+        _ => {
+            let opts = sph::run::RunOptions {
+                threads,
+                ..Default::default()
+            };
+            eprintln!("  running {label} ...");
+            let s = pool.install(|| sph::run::run_case(case, &opts, out))?;
+            let text = key
+                .iter()
+                .map(|v| format!("{v:e}"))
+                .collect::<Vec<_>>()
+                .join(" ");
+            write_atomic(&key_file, text.as_bytes())?;
+            s
+        }
+    };
     let (_, cols) = read_csv(&out.join("energy.csv"))?;
     let (t, e) = (cols[0].clone(), cols[1].clone());
     let (_, pc) = read_csv(&out.join("probes.csv"))?;
-    let sp = case.sph.as_ref().context("sph")?;
     let dx = sp.dx(1.0);
     let c0 = sp.c0_factor * (case.gravity()).sqrt();
     let nu = theory::sph_viscosity(sp.alpha, c0, sp.h_over_dx * dx);
@@ -510,8 +547,17 @@ pub fn standing_wave(
             );
         }
     }
-    if max_resolution < 480 {
-        let _ = writeln!(md, "\nH/dx = 480 (the paper's beta = 0.0274) was left out of this run (`--max-resolution {max_resolution}`): at the measured cost it would take about 8 times the H/dx = 240 run.");
+    let left_out: Vec<String> = [240u32, 480]
+        .iter()
+        .filter(|&&r| r > max_resolution)
+        .map(|r| r.to_string())
+        .collect();
+    if !left_out.is_empty() {
+        let _ = writeln!(
+            md,
+            "\nH/dx = {} of the paper's Fig. 3 were left out of this run (`--max-resolution {max_resolution}`): each doubling of H/dx costs 8 times the wall time (4 times the particles, twice the steps).",
+            left_out.join(" and ")
+        );
     }
     let _ = writeln!(md, "\nThe paper's finding: eq. (9) is followed for A/dx > 2; A/dx = 0.5 and 1 damp faster (Fig. 2).\n");
     let _ = writeln!(md, "![Fig. 2](fig2_kinetic_energy_amplitude.png)\n\n![Fig. 3](fig3_kinetic_energy_resolution.png)");
