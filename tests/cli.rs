@@ -142,3 +142,117 @@ fn list_and_check() {
     let v: serde_json::Value = serde_json::from_slice(&st.stdout).expect("json");
     assert!(v.get("warnings").is_some());
 }
+
+/// Every malformed or impossible case under tests/bad_input/ gives one line on
+/// stderr naming the file and what its first-line comment `# expect: ...` says
+/// (the field, or the line:column toml gives), exit status 2, and writes nothing.
+#[test]
+fn every_bad_input_is_refused_with_one_clear_line() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests")
+        .join("bad_input");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("bad_input")
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .collect();
+    files.sort();
+    assert!(
+        files.len() >= 20,
+        "at least 20 bad inputs, found {}",
+        files.len()
+    );
+    let out = scratch("bad-inputs");
+    for f in &files {
+        let text = std::fs::read_to_string(f).expect("read");
+        let expect = text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("# expect: "))
+            .expect("first line '# expect: ...'");
+        for cmd in ["run", "check"] {
+            let mut c = nwt();
+            c.arg(cmd).arg(f);
+            if cmd == "run" {
+                c.arg("--out").arg(&out);
+            }
+            let st = c.output().expect("runs");
+            let err = String::from_utf8_lossy(&st.stderr);
+            assert_eq!(st.status.code(), Some(2), "{cmd} {}: {err}", f.display());
+            assert_eq!(err.trim().lines().count(), 1, "{}: {err}", f.display());
+            let name = f
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            assert!(
+                err.contains(&name),
+                "{}: the file is not named: {err}",
+                f.display()
+            );
+            assert!(
+                err.contains(expect),
+                "{}: expected '{expect}' in: {err}",
+                f.display()
+            );
+            assert!(!out.exists(), "{}: something was written", f.display());
+        }
+    }
+    // An output directory that is a file.
+    let file = scratch("a-file");
+    std::fs::write(&file, "not a directory").expect("write");
+    let st = nwt()
+        .args(["run", "standing_wave", "--out"])
+        .arg(&file)
+        .output()
+        .expect("runs");
+    assert_eq!(st.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&st.stderr).contains("is a file"));
+    assert_eq!(
+        std::fs::read_to_string(&file).expect("read"),
+        "not a directory"
+    );
+    std::fs::remove_file(&file).ok();
+}
+
+/// The case parser never panics: 3,000 deterministic random mutations (byte
+/// deletions, duplications, replacements with TOML punctuation and digits) of the
+/// bundled standing-wave case each parse to a case or to an error.
+#[test]
+fn case_parser_never_panics_on_mutated_input() {
+    let base = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("cases")
+            .join("standing_wave.toml"),
+    )
+    .expect("case");
+    let bytes = base.as_bytes();
+    let alphabet = b"[]=.\"'#\n-+0123456789eE_,{} abc";
+    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    for _ in 0..3000 {
+        let mut v = bytes.to_vec();
+        for _ in 0..(1 + next() % 4) {
+            let i = (next() as usize) % v.len().max(1);
+            match next() % 3 {
+                0 => {
+                    v.remove(i);
+                }
+                1 => {
+                    let b = v[i];
+                    v.insert(i, b);
+                }
+                _ => v[i] = alphabet[(next() as usize) % alphabet.len()],
+            }
+        }
+        let text = String::from_utf8_lossy(&v);
+        let parsed = std::panic::catch_unwind(|| {
+            tank::Case::parse(&text, "fuzz.toml", &[]).map(|c| c.validate("fuzz.toml"))
+        });
+        assert!(parsed.is_ok(), "the parser panicked on:\n{text}");
+    }
+}

@@ -560,11 +560,11 @@ impl Case {
                 ));
             }
             match w.wavelength_period() {
-                (Some(_), Some(_)) => {
+                (Some(_), Some(p)) => {
                     return Err(bad(
                         &format!("{name}.period"),
-                        w.omega(h, t.gravity),
-                        "give wavelength or period, not both",
+                        p,
+                        "give the wavelength or the period, not both",
                     ))
                 }
                 (None, None) => {
