@@ -256,3 +256,92 @@ fn case_parser_never_panics_on_mutated_input() {
         assert!(parsed.is_ok(), "the parser panicked on:\n{text}");
     }
 }
+
+/// `nwt check` on the 26 bundled table cases: the derived quantities match the
+/// paper's Tables 1-3 (H/dx exactly; N_p within 1%; lambda/dx within 1%, except
+/// DW_04 whose printed 260 is a misprint for 300 at H/dx = 150, as its N_p and
+/// beta T confirm; beta T within half a unit of the table's last digit), and
+/// DW_07 is warned about over-damping (A/dx < 1 in the paper's Fig. 4). The table
+/// figures are transcribed from the paper in cases/regular/TABLES.csv.
+#[test]
+fn check_reproduces_tables_1_to_3_on_the_bundled_cases() {
+    let csv = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("cases")
+            .join("regular")
+            .join("TABLES.csv"),
+    )
+    .expect("TABLES.csv");
+    let mut count = 0;
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let (name, np, h_dx, lambda_dx, beta_t) = (
+            f[0],
+            f[1].parse::<f64>().expect("Np"),
+            f[2].parse::<f64>().expect("H/dx"),
+            f[3].parse::<f64>().expect("lambda/dx"),
+            f[4],
+        );
+        let st = nwt()
+            .args(["check", &name.to_lowercase(), "--json"])
+            .output()
+            .expect("runs");
+        assert!(
+            st.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&st.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&st.stdout).expect("json");
+        let sph = &v["sph"];
+        let get = |k: &str| sph[k].as_f64().unwrap_or(f64::NAN);
+        assert_eq!(get("resolution"), h_dx, "{name}");
+        assert!(
+            (get("particles") - np).abs() < 0.01 * np,
+            "{name}: particles {} vs {np}",
+            get("particles")
+        );
+        if name != "DW_04" {
+            assert!(
+                (get("wavelength_dx") - lambda_dx).abs() < 0.01 * lambda_dx,
+                "{name}: lambda/dx {}",
+                get("wavelength_dx")
+            );
+        }
+        // Half a unit of the last printed digit: 1.80e-2 -> 0.005e-2.
+        let mantissa_digits = beta_t
+            .split('e')
+            .next()
+            .map_or(0, |m| m.split('.').nth(1).map_or(0, str::len));
+        let exponent: i32 = beta_t
+            .split('e')
+            .nth(1)
+            .and_then(|e| e.parse().ok())
+            .unwrap_or(0);
+        let half_unit = 0.5 * 10f64.powi(exponent - mantissa_digits as i32);
+        let bt: f64 = beta_t.parse().expect("betaT");
+        assert!(
+            (get("beta_t") - bt).abs() <= half_unit + 1e-12,
+            "{name}: beta T {} vs {bt}",
+            get("beta_t")
+        );
+        let codes: Vec<String> = v["warnings"]
+            .as_array()
+            .expect("warnings")
+            .iter()
+            .filter_map(|w| w["code"].as_str().map(str::to_owned))
+            .collect();
+        if name == "DW_07" {
+            assert!(
+                codes.iter().any(|c| c == "over-damping"),
+                "DW_07 must warn about over-damping: {codes:?}"
+            );
+        }
+        let st = nwt()
+            .args(["check", &name.to_lowercase(), "--solver", "bem"])
+            .output()
+            .expect("runs");
+        assert!(st.status.success(), "{name} --solver bem");
+        count += 1;
+    }
+    assert_eq!(count, 26);
+}
