@@ -109,6 +109,11 @@ enum Command {
         #[arg(long, default_value_t = 10.0)]
         periods: f64,
     },
+    /// Draw a run's probe records, energy history and last free surface into DIR/plots.
+    Plot {
+        /// The run's output directory.
+        dir: PathBuf,
+    },
     /// Measure the SPH's cost per particle per RK4 step on a still-water tank.
     Bench {
         /// Approximate number of fluid particles.
@@ -341,6 +346,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     let out = out.unwrap_or_else(|| PathBuf::from("reports/standing-wave"));
                     crate::report::standing_wave(&out, &pool, n, max_resolution, periods)?;
                 }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Plot { dir } => {
+            let written = crate::report::plot_run(&dir)?;
+            for w in written {
+                println!("{}", w.display());
             }
             Ok(ExitCode::SUCCESS)
         }

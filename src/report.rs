@@ -567,6 +567,104 @@ pub fn standing_wave(
     Ok(())
 }
 
+/// `nwt plot DIR`: the probe records, the energy history and the last free-surface
+/// snapshot of a run, as PNG and SVG in DIR/plots. Returns the files written.
+pub fn plot_run(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
+    let summary: Summary = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("summary.json"))
+            .with_context(|| format!("{}: not a run directory (no summary.json)", dir.display()))?,
+    )
+    .with_context(|| format!("{}/summary.json", dir.display()))?;
+    let plots = dir.join("plots");
+    std::fs::create_dir_all(&plots)?;
+    let mut written = Vec::new();
+    let title = format!(
+        "{} ({}, resolution {})",
+        summary.case, summary.solver, summary.resolution
+    );
+    let (names, cols) = read_csv(&dir.join("probes.csv"))?;
+    if names.len() > 1 {
+        let series: Vec<Series> = (1..names.len())
+            .map(|c| Series {
+                label: names[c].clone(),
+                points: cols[0]
+                    .iter()
+                    .zip(&cols[c])
+                    .map(|(&t, &e)| (t, e))
+                    .collect(),
+                colour: c - 1,
+                dashed: false,
+            })
+            .collect();
+        let base = plots.join("probes");
+        line_figure(
+            &base,
+            &format!("{title}: wave probes"),
+            "t (s)",
+            "eta (m)",
+            &series,
+            false,
+        )?;
+        written.push(base.with_extension("png"));
+    }
+    let (names, cols) = read_csv(&dir.join("energy.csv"))?;
+    let series: Vec<Series> = (1..names.len())
+        .filter(|&c| names[c] != "mass")
+        .map(|c| Series {
+            label: names[c].clone(),
+            points: cols[0]
+                .iter()
+                .zip(&cols[c])
+                .map(|(&t, &e)| (t, e))
+                .collect(),
+            colour: c - 1,
+            dashed: false,
+        })
+        .collect();
+    let base = plots.join("energy");
+    line_figure(
+        &base,
+        &format!("{title}: energy per unit width and density"),
+        "t (s)",
+        "E (m^4/s^2)",
+        &series,
+        false,
+    )?;
+    written.push(base.with_extension("png"));
+    let mut snaps: Vec<(Real, std::path::PathBuf)> = std::fs::read_dir(dir.join("surface"))
+        .map(|rd| {
+            rd.filter_map(|e| e.ok())
+                .filter_map(|e| {
+                    let p = e.path();
+                    let t: Real = p.file_stem()?.to_str()?.parse().ok()?;
+                    Some((t, p))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    snaps.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some((t, p)) = snaps.last() {
+        let (_, c) = read_csv(p)?;
+        let series = vec![Series {
+            label: format!("t = {t} s"),
+            points: c[0].iter().zip(&c[1]).map(|(&x, &e)| (x, e)).collect(),
+            colour: 0,
+            dashed: false,
+        }];
+        let base = plots.join("surface");
+        line_figure(
+            &base,
+            &format!("{title}: free surface"),
+            "x (m)",
+            "eta (m)",
+            &series,
+            false,
+        )?;
+        written.push(base.with_extension("png"));
+    }
+    Ok(written)
+}
+
 /// Where `nwt check --calibrate` stores the measured costs: `$NWT_CALIBRATION`,
 /// or `~/.cache/nwt/calibration.json`.
 pub fn calibration_path() -> std::path::PathBuf {

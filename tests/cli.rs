@@ -63,6 +63,25 @@ fn run_writes_the_output_contract_and_refuses_to_overwrite() {
     assert!(probes.starts_with("t,centre,quarter\n"));
     assert!(probes.lines().count() > 30, "one row per 0.005 s");
     assert!(out.join("surface").join("0.0000.csv").is_file());
+    // `nwt plot` draws the run.
+    let st = nwt().arg("plot").arg(&out).output().expect("runs");
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    for f in ["probes", "energy", "surface"] {
+        for ext in ["png", "svg"] {
+            let p = out.join("plots").join(format!("{f}.{ext}"));
+            assert!(
+                std::fs::metadata(&p)
+                    .map(|m| m.len() > 1000)
+                    .unwrap_or(false),
+                "{} missing or empty",
+                p.display()
+            );
+        }
+    }
     // A second run into the same directory is refused, and nothing is touched.
     let before = std::fs::read(out.join("energy.csv")).expect("read");
     let st = nwt()
