@@ -67,6 +67,9 @@ enum Command {
         /// Replace the outputs of a previous run in --out.
         #[arg(long)]
         force: bool,
+        /// Write ParaView particle snapshots (vtk/*.vtu and particles.pvd) every T seconds (SPH).
+        #[arg(long, value_name = "T")]
+        vtk_every: Option<f64>,
     },
     /// Validate a case and print what a run would do, running nothing.
     Check {
@@ -213,7 +216,15 @@ pub fn main() -> ExitCode {
 }
 
 /// The files a run writes; `--force` removes these and only these.
-const RUN_OUTPUTS: [&str; 4] = ["summary.json", "probes.csv", "energy.csv", "surface"];
+const RUN_OUTPUTS: [&str; 7] = [
+    "summary.json",
+    "probes.csv",
+    "energy.csv",
+    "surface",
+    "vtk",
+    "particles.pvd",
+    "plots",
+];
 
 /// Checks that `out` can take a new run's outputs without touching anything
 /// first; returns the reason if not.
@@ -252,6 +263,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             set,
             out,
             force,
+            vtk_every,
         } => {
             let case =
                 match load(&case, &set, resolution, solver).and_then(|c| with_t_end(c, t_end)) {
@@ -288,7 +300,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
             let (pool, n) = pool(threads)?;
-            crate::report::run_one(&case, solver, n, &pool, &out, true)
+            if let Some(v) = vtk_every {
+                if !(v.is_finite() && v > 0.0) {
+                    return Ok(bad_input(format!(
+                        "--vtk-every {v}: must be a positive number of seconds"
+                    )));
+                }
+            }
+            crate::report::run_one(&case, solver, n, &pool, &out, vtk_every, true)
         }
         Command::Check {
             case,

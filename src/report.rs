@@ -109,6 +109,7 @@ pub fn run_one(
     threads: usize,
     pool: &rayon::ThreadPool,
     out: &Path,
+    vtk_every: Option<Real>,
     verbose: bool,
 ) -> Result<ExitCode> {
     let bar = indicatif::ProgressBar::new(1000);
@@ -129,6 +130,7 @@ pub fn run_one(
             let opts = sph::run::RunOptions {
                 threads,
                 progress: Some(progress),
+                vtk_every,
                 ..Default::default()
             };
             let r = pool.install(|| sph::run::run_case(case, &opts, out));

@@ -364,3 +364,96 @@ fn check_reproduces_tables_1_to_3_on_the_bundled_cases() {
     }
     assert_eq!(count, 26);
 }
+
+/// `--vtk-every` writes a ParaView time series: particles.pvd lists one .vtu per
+/// interval; each holds every fluid particle with position, velocity, pressure,
+/// density, vorticity, free-surface flag and id. Read back with an XML parser.
+/// The initial flow of the standing wave is irrotational (eq. 8): its rms SPH
+/// vorticity is below 5% of k U_max.
+#[test]
+fn vtk_time_series_reads_back() {
+    use base64::Engine as _;
+    let out = scratch("vtk");
+    let st = nwt()
+        .args([
+            "run",
+            "standing_wave",
+            "--resolution",
+            "20",
+            "--t-end",
+            "0.3",
+            "--vtk-every",
+            "0.1",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let pvd = std::fs::read_to_string(out.join("particles.pvd")).expect("pvd");
+    let doc = roxmltree::Document::parse(&pvd).expect("pvd xml");
+    let files: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("DataSet"))
+        .filter_map(|n| n.attribute("file").map(str::to_owned))
+        .collect();
+    assert_eq!(files.len(), 4, "t = 0, 0.1, 0.2, 0.3");
+    for (k, f) in files.iter().enumerate() {
+        let text = std::fs::read_to_string(out.join(f)).expect("vtu");
+        let doc = roxmltree::Document::parse(&text).expect("vtu xml");
+        let piece = doc
+            .descendants()
+            .find(|n| n.has_tag_name("Piece"))
+            .expect("Piece");
+        assert_eq!(piece.attribute("NumberOfPoints"), Some("400"));
+        let decode = |name: &str| -> Vec<u8> {
+            let t = doc
+                .descendants()
+                .find(|n| n.has_tag_name("DataArray") && n.attribute("Name") == Some(name))
+                .and_then(|n| n.text())
+                .expect(name);
+            let raw = base64::engine::general_purpose::STANDARD
+                .decode(t.trim())
+                .expect("base64");
+            let len = u64::from_le_bytes(raw[..8].try_into().expect("header")) as usize;
+            raw[8..8 + len].to_vec()
+        };
+        for (name, bytes) in [
+            ("position", 24),
+            ("velocity", 24),
+            ("pressure", 8),
+            ("density", 8),
+            ("vorticity", 8),
+            ("free_surface", 1),
+            ("id", 8),
+        ] {
+            assert_eq!(decode(name).len(), 400 * bytes, "{f}: {name}");
+        }
+        if k == 0 {
+            let w: Vec<f64> = decode("vorticity")
+                .chunks(8)
+                .map(|c| f64::from_le_bytes(c.try_into().expect("8")))
+                .collect();
+            let rms = (w.iter().map(|x| x * x).sum::<f64>() / w.len() as f64).sqrt();
+            // U_max = eps H g k/(2 omega) with eps = 2A/H, A = H/30, k = 2 pi (the case's values).
+            let (k_, g) = (2.0 * std::f64::consts::PI, 9.81);
+            let omega = (g * k_ * k_.tanh()).sqrt();
+            let u_max = (2.0 / 30.0) * g * k_ / (2.0 * omega);
+            assert!(
+                rms < 0.05 * k_ * u_max,
+                "rms vorticity {rms} vs k U = {}",
+                k_ * u_max
+            );
+            let fs = decode("free_surface");
+            assert!(
+                fs.iter().filter(|&&b| b == 1).count() >= 20,
+                "the top row (20 particles) is free surface"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&out).ok();
+}

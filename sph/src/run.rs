@@ -22,6 +22,8 @@ pub struct RunOptions {
     pub threads: usize,
     /// Called with the simulated time after each step.
     pub progress: Option<Box<dyn Fn(Real) + Send + Sync>>,
+    /// Interval (s) of the ParaView particle snapshots vtk/particles_NNNNNN.vtu and particles.pvd.
+    pub vtk_every: Option<Real>,
 }
 
 /// Why a run could not be done (an instability is not an error: it ends the
@@ -68,8 +70,16 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     let eps_t = 1e-9 * solver.dt;
     let mut status = "completed".to_owned();
     let mut step_time = 0.0;
+    let mut next_vtk = 0.0;
+    let mut vtk_entries: Vec<(Real, String)> = Vec::new();
     loop {
         let t = solver.t;
+        if let Some(every) = opts.vtk_every.filter(|&e| e > 0.0) {
+            if t >= next_vtk - eps_t {
+                write_vtk(&mut solver, out_dir, &mut vtk_entries)?;
+                next_vtk += every;
+            }
+        }
         if t >= next_output - eps_t {
             write_outputs(&solver, &case, &mut probes, &mut energy)?;
             next_output += interval;
@@ -181,6 +191,41 @@ fn write_outputs(
     }
     let (k, p) = (s.kinetic_energy(), s.potential_energy());
     energy.row(&[s.t, k, p, k + p, s.mass()])
+}
+
+/// Writes the particles (position, velocity, pressure, density, vorticity, the
+/// free-surface flag and the particle id) as `vtk/particles_NNNNNN.vtu` and
+/// rewrites `particles.pvd`.
+fn write_vtk(s: &mut Solver, dir: &Path, entries: &mut Vec<(Real, String)>) -> std::io::Result<()> {
+    use tank::vtk::{write_collection, write_points, PointArray};
+    let vdir = dir.join("vtk");
+    std::fs::create_dir_all(&vdir)?;
+    let (fs, vort) = s.surface_and_vorticity();
+    let xy: Vec<[Real; 2]> = s.state.r.iter().map(|r| [r.x, r.y]).collect();
+    let u: Vec<[Real; 2]> = s.state.u.iter().map(|u| [u.x, u.y]).collect();
+    let p: Vec<Real> = s
+        .state
+        .rho
+        .iter()
+        .map(|&r| s.eval.params.pressure(r))
+        .collect();
+    let flags: Vec<u8> = fs.iter().map(|&b| u8::from(b)).collect();
+    let ids: Vec<Real> = s.id.iter().map(|&i| Real::from(i)).collect();
+    let name = format!("particles_{:06}.vtu", entries.len());
+    write_points(
+        &vdir.join(&name),
+        &xy,
+        &[
+            PointArray::Vector("velocity", &u),
+            PointArray::Scalar("pressure", &p),
+            PointArray::Scalar("density", &s.state.rho),
+            PointArray::Scalar("vorticity", &vort),
+            PointArray::Flag("free_surface", &flags),
+            PointArray::Scalar("id", &ids),
+        ],
+    )?;
+    entries.push((s.t, format!("vtk/{name}")));
+    write_collection(&dir.join("particles.pvd"), entries)
 }
 
 fn write_snapshot(s: &Solver, dir: &Path, t: Real) -> std::io::Result<()> {

@@ -274,6 +274,35 @@ impl Evaluator {
         &self.rates
     }
 
+    /// Vorticity omega_i = (curl u)_z = -sum_j (u_j - u_i) x grad_i W_ij V_j, renormalized
+    /// by L_i (1/s). Needs a previous call to [`Evaluator::rates`] on the same state.
+    pub fn vorticity(&self, n: usize) -> Vec<Real> {
+        let f = self.fields();
+        let k = self.kernel;
+        (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let (ri, ui) = (f.r[i], f.u[i]);
+                let mut b = tank::math::Mat2::zeros();
+                let mut g = tank::math::Mat2::zeros(); // sum (u_j - u_i) (x) grad W V_j
+                for &j in self.list.of(i) {
+                    let j = j as usize;
+                    let rij = ri - f.r[j];
+                    let (_, fw) = k.w_and_f(rij.norm_squared());
+                    if fw == 0.0 {
+                        continue;
+                    }
+                    let gw = fw * rij * f.vol[j];
+                    b -= rij * gw.transpose();
+                    g += (f.u[j] - ui) * gw.transpose();
+                }
+                // grad u = G L (row a: grad of u_a); curl = du_y/dx - du_x/dy.
+                let gu = g * crate::equations::renormalization(&b).transpose();
+                gu[(1, 0)] - gu[(0, 1)]
+            })
+            .collect()
+    }
+
     /// Free-surface particles by Marrone et al. (2010): lambda_min(B_i) <= 0.2 is
     /// free surface; 0.2 < lambda <= 0.75 is tested with the scan region (the
     /// umbrella of half-size h around T = r_i + h n_i, n_i the normalized
@@ -610,6 +639,17 @@ impl Solver {
         let y = self.state.clone();
         let _ = self.eval.rates(self.t, &y);
         self.eval.free_surface(y.len())
+    }
+
+    /// Free-surface flags and vorticity of the current state (one evaluation of the
+    /// right-hand side).
+    pub fn surface_and_vorticity(&mut self) -> (Vec<bool>, Vec<Real>) {
+        let y = self.state.clone();
+        let _ = self.eval.rates(self.t, &y);
+        (
+            self.eval.free_surface(y.len()),
+            self.eval.vorticity(y.len()),
+        )
     }
 
     /// A cell grid over the fluid, for probes.

@@ -12,6 +12,7 @@ pub mod math;
 pub mod metrics;
 pub mod output;
 pub mod theory;
+pub mod vtk;
 pub mod wavemaker;
 
 pub use case::Case;
