@@ -512,7 +512,11 @@ pub fn standing_wave(
         md,
         "# Standing wave: numerical damping against Lighthill (paper Section 3.1, Figs. 2-3)\n"
     );
-    let _ = writeln!(md, "Made by `nwt report standing-wave --max-resolution {max_resolution} --periods {periods}` on {threads} threads in {:.0} s wall time.", started.elapsed().as_secs_f64());
+    let _ = writeln!(
+        md,
+        "Made by `nwt report standing-wave --max-resolution {max_resolution} --periods {periods}` on {threads} threads (this call: {:.0} s; completed runs found in `runs/` are reused, and each run's own wall time is in the table).",
+        started.elapsed().as_secs_f64()
+    );
     let _ = writeln!(md, "Square tank L = H = lambda = 1 m, alpha = 0.05, c0 = 10 sqrt(gH), h/dx = 4/3, delta = 0.1, eps_X = 0.25, CFL 3.5, RK4.");
     let _ = writeln!(md, "beta is in units of sqrt(g/H). Fitted beta: least squares on ln of the kinetic energy averaged over each half period (the period of E_kin), over {periods} wave periods.");
     let _ = writeln!(md, "Theory: beta = 4 nu k^2 with nu = alpha c0 h/8 (eqs. 6 and 9). Period: mean of the upward zero crossings of eta at x = L/2 against linear theory T = {:.4} s.\n", t_lin);
