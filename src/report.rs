@@ -573,6 +573,27 @@ pub fn standing_wave(
     Ok(())
 }
 
+/// One solid series per CSV column (after the first, the abscissa) whose name passes `keep`.
+fn columns_against_first(
+    names: &[String],
+    cols: &[Vec<Real>],
+    keep: impl Fn(&str) -> bool,
+) -> Vec<Series> {
+    (1..names.len())
+        .filter(|&c| keep(&names[c]))
+        .map(|c| Series {
+            label: names[c].clone(),
+            points: cols[0]
+                .iter()
+                .zip(&cols[c])
+                .map(|(&t, &e)| (t, e))
+                .collect(),
+            colour: c - 1,
+            dashed: false,
+        })
+        .collect()
+}
+
 /// `nwt plot DIR`: the probe records, the energy history and the last free-surface
 /// snapshot of a run, as PNG and SVG in DIR/plots. Returns the files written.
 pub fn plot_run(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
@@ -590,18 +611,7 @@ pub fn plot_run(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
     );
     let (names, cols) = read_csv(&dir.join("probes.csv"))?;
     if names.len() > 1 {
-        let series: Vec<Series> = (1..names.len())
-            .map(|c| Series {
-                label: names[c].clone(),
-                points: cols[0]
-                    .iter()
-                    .zip(&cols[c])
-                    .map(|(&t, &e)| (t, e))
-                    .collect(),
-                colour: c - 1,
-                dashed: false,
-            })
-            .collect();
+        let series = columns_against_first(&names, &cols, |_| true);
         let base = plots.join("probes");
         line_figure(
             &base,
@@ -614,19 +624,7 @@ pub fn plot_run(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
         written.push(base.with_extension("png"));
     }
     let (names, cols) = read_csv(&dir.join("energy.csv"))?;
-    let series: Vec<Series> = (1..names.len())
-        .filter(|&c| names[c] != "mass")
-        .map(|c| Series {
-            label: names[c].clone(),
-            points: cols[0]
-                .iter()
-                .zip(&cols[c])
-                .map(|(&t, &e)| (t, e))
-                .collect(),
-            colour: c - 1,
-            dashed: false,
-        })
-        .collect();
+    let series = columns_against_first(&names, &cols, |name| name != "mass");
     let base = plots.join("energy");
     line_figure(
         &base,
