@@ -216,15 +216,17 @@ fn standing_wave_follows_lighthill_at_a_over_dx_4() {
 }
 
 /// At A/dx = 0.5 the wave is damped at least 1.5 times faster than Lighthill's
-/// rate (the paper's Fig. 2 finding for A/dx < 1).
+/// rate (the paper's Fig. 2 finding for A/dx < 1), at the paper's H/dx = 120.
 ///
-/// Not met yet: measured beta fitted / Lighthill = 0.74 at H/dx = 60 and 1.16 at
-/// H/dx = 120 (A/dx = 0.5): the over-damping of the paper's Fig. 2 is not reproduced.
+/// Not met yet (measured, `nwt report standing-wave`, 6 periods): beta fitted /
+/// Lighthill = 1.29 at A/dx = 0.5 and 1.08 at A/dx = 1, against 0.95 at A/dx = 4: the
+/// over-damping is there and ordered as in Fig. 2, but weaker than the 1.5 asked for.
+/// At H/dx = 60 (4 periods) A/dx = 0.5 gives 0.72. Ignored: it takes about 8 minutes.
 #[test]
-#[ignore = "target not met: beta fitted / Lighthill = 0.74 at A/dx = 0.5 (target >= 1.5)"]
+#[ignore = "target not met: beta fitted / Lighthill = 1.29 at A/dx = 0.5, H/dx = 120 (target >= 1.5)"]
 fn under_resolved_standing_wave_is_over_damped() {
-    let res = 60;
-    let (t, e, _, _) = run_standing(res, 0.5 / res as Real, 4.0);
+    let res = 120;
+    let (t, e, _, _) = run_standing(res, 0.5 / res as Real, 6.0);
     let omega = theory::omega_from_wavelength(1.0, 1.0, G);
     let nu = theory::sph_viscosity(0.05, 10.0 * G.sqrt(), 4.0 / 3.0 / res as Real);
     let beta = theory::lighthill_beta(nu, 2.0 * PI);
