@@ -239,9 +239,10 @@ fn under_resolved_standing_wave_is_over_damped() {
     );
 }
 
-/// The same outputs, bit for bit, with 1 and 2 threads.
+/// The same state, bit for bit, with 1, 2 and 4 threads (after 60 RK4 steps of a
+/// standing wave; 4 threads on 2 cores still splits the work differently).
 #[test]
-fn identical_results_for_one_and_two_threads() {
+fn identical_results_for_one_two_and_four_threads() {
     let c = standing_case(20, 0.05, 0.05);
     let run = |threads: usize| -> (State, Vec<u32>) {
         let pool = rayon::ThreadPoolBuilder::new()
@@ -257,9 +258,11 @@ fn identical_results_for_one_and_two_threads() {
         })
     };
     let (a, ia) = run(1);
-    let (b, ib) = run(2);
-    assert_eq!(ia, ib);
-    assert!(a == b, "states differ between 1 and 2 threads");
+    for threads in [2, 4] {
+        let (b, ib) = run(threads);
+        assert_eq!(ia, ib);
+        assert!(a == b, "states differ between 1 and {threads} threads");
+    }
 }
 
 /// The pair forces (pressure and artificial viscosity) conserve total linear
