@@ -457,3 +457,60 @@ fn vtk_time_series_reads_back() {
     }
     std::fs::remove_dir_all(&out).ok();
 }
+
+/// A run that a guard stops (here: a standing wave whose orbital speed, 2.3 m/s,
+/// is above c0/3 with c0 = sqrt(gH)) exits with status 3, names the time, the
+/// particle and the quantity, writes summary.json with "stopped: ...", and keeps
+/// the lines of probes.csv and energy.csv written until then.
+#[test]
+fn unstable_run_stops_with_a_diagnosis_and_keeps_its_files() {
+    let out = scratch("unstable");
+    let st = nwt()
+        .args([
+            "run",
+            "standing_wave",
+            "--resolution",
+            "20",
+            "--set",
+            "sph.c0_factor=1",
+            "--set",
+            "sph.dt=0.005",
+            "--set",
+            "initial.standing_wave.amplitude=0.3",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert_eq!(
+        st.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let err = String::from_utf8_lossy(&st.stderr);
+    assert!(
+        err.contains("unstable at t =") && err.contains("particle") && err.contains("c0/3"),
+        "{err}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    assert!(
+        summary["status"]
+            .as_str()
+            .is_some_and(|s| s.starts_with("stopped: unstable")),
+        "{summary}"
+    );
+    let energy = std::fs::read_to_string(out.join("energy.csv")).expect("energy");
+    let rows: Vec<&str> = energy.lines().collect();
+    assert!(
+        rows.len() >= 2 && rows[1].starts_with("0,"),
+        "the t = 0 row is kept: {energy}"
+    );
+    assert!(
+        rows.iter().all(|r| r.split(',').count() == 5),
+        "no half lines"
+    );
+    std::fs::remove_dir_all(&out).ok();
+}
