@@ -260,9 +260,6 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 SolverChoice::Sph if case.sph.is_none() => {
                     Some("the case has no [sph] section: add one to run it with --solver sph")
                 }
-                SolverChoice::Sph if case.wavemaker.is_some() => Some(
-                    "moving wave makers in the SPH are not built yet (issue 4); run a closed tank",
-                ),
                 SolverChoice::Coupled => Some("the coupled solver is not built yet (issue 5)"),
                 _ => None,
             };

@@ -56,8 +56,15 @@ pub struct GhostLayer {
     pub bodies: Vec<Body>,
     /// Body of each ghost.
     pub body: Vec<u16>,
-    /// Mirror kind of each ghost.
+    /// Mirror kind of each ghost as laid.
+    pub rest_mirror: Vec<Mirror>,
+    /// Current mirror kind (differs from the rest one for ground ghosts under a moving corner).
     pub mirror: Vec<Mirror>,
+    /// Body whose motion gives each ghost's velocity and acceleration in the mirroring
+    /// (its own body, or the paddle for ground ghosts behind a moving corner).
+    pub field_body: Vec<u16>,
+    /// A corner that moves with a paddle over a fixed ground (the piston's foot).
+    pub moving_corner: Option<MovingCorner>,
     /// Rest position (m).
     pub rest_pos: Vec<Vec2>,
     /// Rest position of the interpolation node (m).
@@ -82,6 +89,24 @@ pub struct GhostLayer {
     pub grad_rho: Vec<Vec2>,
     /// How each node was interpolated in the last call (for diagnostics and tests).
     pub method: Vec<Interpolation>,
+}
+
+/// The foot of a paddle sliding over a fixed ground (a piston on the bottom).
+///
+/// The ground's ghosts are laid under the whole travel of the paddle. At each
+/// placement, those left of the current corner point c (behind the paddle) would
+/// have their nodes behind the paddle, where there is no fluid; they are turned
+/// into corner ghosts instead: node 2c - ghost, both velocity components mirrored
+/// in the paddle's frame, so that the quadrant outside the corner is covered
+/// whatever the paddle's position, as in a closed tank.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MovingCorner {
+    /// The fixed ground body.
+    pub ground: u16,
+    /// The paddle body.
+    pub paddle: u16,
+    /// The corner point in the paddle's rest configuration (m).
+    pub rest_corner: Vec2,
 }
 
 /// How the fluid's fields were interpolated at a node.
@@ -109,7 +134,9 @@ impl GhostLayer {
 
     fn push(&mut self, body: u16, mirror: Mirror, pos: Vec2, node: Vec2, normal: Vec2) {
         self.body.push(body);
+        self.rest_mirror.push(mirror);
         self.mirror.push(mirror);
+        self.field_body.push(body);
         self.rest_pos.push(pos);
         self.rest_node.push(node);
         self.rest_normal.push(normal);
@@ -170,6 +197,29 @@ impl GhostLayer {
             self.node[g] = m.place(self.rest_node[g]);
             self.normal[g] = m.rotate(self.rest_normal[g]);
         }
+        if let Some(mc) = self.moving_corner {
+            let c = self.motion[mc.paddle as usize].place(mc.rest_corner);
+            for g in 0..n {
+                if self.body[g] != mc.ground || self.rest_mirror[g] != Mirror::Wall {
+                    continue;
+                }
+                if self.pos[g].x < c.x {
+                    self.mirror[g] = Mirror::Corner;
+                    self.node[g] = 2.0 * c - self.pos[g];
+                    self.normal[g] = (self.pos[g] - c).normalize();
+                    self.field_body[g] = mc.paddle;
+                } else {
+                    self.mirror[g] = Mirror::Wall;
+                    self.field_body[g] = mc.ground;
+                }
+            }
+        }
+    }
+
+    /// The current position of the moving corner, if any.
+    pub fn corner(&self) -> Option<Vec2> {
+        self.moving_corner
+            .map(|mc| self.motion[mc.paddle as usize].place(mc.rest_corner))
     }
 
     /// Interpolates the fluid at every node and sets the ghosts' velocity,
@@ -200,7 +250,7 @@ impl GhostLayer {
             &self.pos,
             &self.node,
             &self.normal,
-            &self.body,
+            &self.field_body,
             &self.mirror,
             &self.motion,
         );

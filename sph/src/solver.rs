@@ -7,7 +7,9 @@ use tank::case::{Case, InitialCondition};
 use tank::math::{Real, Vec2};
 
 use crate::equations::{first_pass, second_pass, Fields, Rates, SchemeParams};
-use crate::ghosts::{BodyMotion, GhostLayer};
+use crate::ghosts::{BodyMotion, GhostLayer, MovingCorner};
+use tank::case::PaddleKind;
+use tank::wavemaker::{RigidMotion, Wavemaker};
 use crate::kernel::Kernel;
 use crate::neighbours::{CellGrid, NeighbourList};
 
@@ -326,6 +328,17 @@ impl Evaluator {
     }
 }
 
+/// Where the wave maker's paddle sits among the ghosts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Paddle {
+    /// Its body in the ghost layer.
+    pub body: u16,
+    /// Height of the lower end of the moving plate (m): the bottom -H for a piston
+    /// and a flap hinged at the bottom, the hinge -H + h_f otherwise (a fixed wall at
+    /// x = 0 below it).
+    pub hinge_y: Real,
+}
+
 /// A delta-SPH simulation of one case.
 #[derive(Debug, Clone)]
 pub struct Solver {
@@ -351,6 +364,8 @@ pub struct Solver {
     pub freeboard: Real,
     /// Instability guards.
     pub guards: Guards,
+    /// The wave maker's paddle, if the tank has one.
+    pub paddle: Option<Paddle>,
     /// Potential energy of the initial state (per unit density, m^4/s^2), the reference of `potential`.
     pub potential_ref: Real,
     y0: State,
@@ -369,12 +384,6 @@ impl Solver {
             field: "sph".into(),
             reason: "the case has no [sph] section".into(),
         })?;
-        if case.wavemaker.is_some() {
-            return Err(SphError::Unsupported {
-                field: "wavemaker".into(),
-                reason: "moving wave makers in the SPH are not built yet (issue 4); this SPH runs closed tanks".into(),
-            });
-        }
         let h_w = case.depth();
         let g = case.gravity();
         let rho0 = case.tank.density;
@@ -426,7 +435,19 @@ impl Solver {
         };
         let freeboard = case.tank.freeboard();
         let layers = (kernel.support / dx).ceil() as usize;
-        let ghosts = closed_tank_ghosts(case.tank.length, h_w, freeboard, dx, layers);
+        let (ghosts, paddle) = match &case.wavemaker {
+            None => (
+                closed_tank_ghosts(case.tank.length, h_w, freeboard, dx, layers),
+                None,
+            ),
+            Some(spec) => {
+                let wm = Wavemaker::new(spec, h_w, g);
+                let (gl, body) =
+                    wavemaker_tank_ghosts(&wm, case.tank.length, h_w, freeboard, dx, layers);
+                let hinge_y = -h_w + wm.hinge_height().unwrap_or(0.0);
+                (gl, Some(Paddle { body, hinge_y }))
+            }
+        };
         let n = r.len();
         let state = State { r, u, rho };
         let mut s = Self {
@@ -440,6 +461,7 @@ impl Solver {
             length: case.tank.length,
             freeboard,
             guards: Guards::default(),
+            paddle,
             potential_ref: 0.0,
             y0: state.clone(),
             ytmp: state.clone(),
@@ -526,7 +548,8 @@ impl Solver {
         let hydro = g * self.depth / (s.c0 * s.c0);
         let rho_tol = self.guards.density_deviation + hydro;
         let vmax = self.guards.speed_over_c0 * s.c0;
-        let x_lo = -self.eval.kernel.support; // a paddle may move into x < 0 in later issues
+        let x_lo = if self.paddle.is_some() { Real::NEG_INFINITY } else { -self.eval.kernel.support };
+        let paddle = self.paddle.map(|p| (p, self.eval.ghosts.motion[p.body as usize]));
         let bad = (0..self.particles())
             .into_par_iter()
             .filter_map(|i| {
@@ -537,6 +560,8 @@ impl Solver {
                     format!("density deviation |rho - rho0|/rho0 = {:.4} above {:.4} (weak compressibility fails)", ((rho - s.rho0) / s.rho0).abs(), rho_tol)
                 } else if u.norm() > vmax {
                     format!("speed {:.4} m/s above c0/3 = {:.4} m/s", u.norm(), vmax)
+                } else if paddle.is_some_and(|(p, m)| behind_paddle(&p, &m, r)) {
+                    "inside the paddle or behind it (behind its face in the paddle's frame)".to_owned()
                 } else if r.y < -self.depth || r.x < x_lo || r.x > self.length || r.y > self.freeboard + self.depth {
                     "escaped the tank (inside a wall or beyond it)".to_owned()
                 } else {
@@ -618,6 +643,22 @@ impl Solver {
     }
 }
 
+/// The point of the body's rest configuration now at `r`.
+fn unplace(m: &RigidMotion, r: Vec2) -> Vec2 {
+    let (s, c) = m.angle.sin_cos();
+    let d = r - m.pivot;
+    m.pivot_rest + Vec2::new(c * d.x + s * d.y, -s * d.x + c * d.y)
+}
+
+/// True if `r` lies behind the paddle's face (x < 0 in the paddle's rest frame),
+/// or behind the fixed wall x = 0 below a flap's hinge.
+pub fn behind_paddle(p: &Paddle, m: &RigidMotion, r: Vec2) -> bool {
+    if r.y < p.hinge_y {
+        return r.x < 0.0;
+    }
+    unplace(m, r).x < 0.0
+}
+
 #[inline]
 fn accumulate(a: &mut Rates, k: &Rates, c: Real) {
     a.dr += c * k.dr;
@@ -680,4 +721,94 @@ pub fn closed_tank_ghosts(
         layers,
     );
     g
+}
+
+/// The ghosts of a tank with a wave maker at x = 0 and an end wall at x = L:
+/// the paddle's plate up to the freeboard (moving with the paddle), the bottom,
+/// the end wall and its corner; returns the paddle's body.
+///
+/// * Piston: the bottom's ghosts run under the whole travel of the piston, from
+///   x = -S/2 - layers dx, and those behind the piston's foot are mirrored through
+///   the moving corner (see [`MovingCorner`]).
+/// * Flap: the plate above the hinge turns about it; below a hinge at h_f > 0 a
+///   fixed wall at x = 0 with its own ghosts; the ghosts of the plate and of the
+///   wall below are each laid from the hinge (from both sides of the singular
+///   point, the paper's Section 2(d)); the bottom-left corner is fixed at (0, -H).
+pub fn wavemaker_tank_ghosts(
+    wm: &Wavemaker,
+    length: Real,
+    depth: Real,
+    freeboard: Real,
+    dx: Real,
+    layers: usize,
+) -> (GhostLayer, u16) {
+    let mut g = GhostLayer::default();
+    let top = (((depth + freeboard) / dx).round()) * dx - depth;
+    let out_left = Vec2::new(-1.0, 0.0);
+    let down = Vec2::new(0.0, -1.0);
+    let paddle = g.add_body("paddle", BodyMotion::Wavemaker(wm.clone()));
+    let bottom;
+    match wm.kind {
+        PaddleKind::Piston => {
+            g.add_wall(
+                paddle,
+                Vec2::new(0.0, -depth),
+                Vec2::new(0.0, top),
+                out_left,
+                dx,
+                layers,
+            );
+            bottom = g.add_body("bottom", BodyMotion::Fixed);
+            let x_min = -((0.5 * wm.stroke / dx).ceil() + layers as Real) * dx;
+            g.add_wall(
+                bottom,
+                Vec2::new(x_min, -depth),
+                Vec2::new(length, -depth),
+                down,
+                dx,
+                layers,
+            );
+            g.moving_corner = Some(MovingCorner {
+                ground: bottom,
+                paddle,
+                rest_corner: Vec2::new(0.0, -depth),
+            });
+        }
+        PaddleKind::Flap { hinge_height } => {
+            let hinge = Vec2::new(0.0, -depth + hinge_height);
+            g.add_wall(paddle, hinge, Vec2::new(0.0, top), out_left, dx, layers);
+            bottom = g.add_body("bottom", BodyMotion::Fixed);
+            if hinge_height > 0.0 {
+                let below = g.add_body("wall below the hinge", BodyMotion::Fixed);
+                g.add_wall(below, Vec2::new(0.0, -depth), hinge, out_left, dx, layers);
+            }
+            g.add_corner(bottom, Vec2::new(0.0, -depth), out_left, down, dx, layers);
+            g.add_wall(
+                bottom,
+                Vec2::new(0.0, -depth),
+                Vec2::new(length, -depth),
+                down,
+                dx,
+                layers,
+            );
+        }
+    }
+    let right = g.add_body("end wall", BodyMotion::Fixed);
+    g.add_wall(
+        right,
+        Vec2::new(length, -depth),
+        Vec2::new(length, top),
+        Vec2::new(1.0, 0.0),
+        dx,
+        layers,
+    );
+    g.add_corner(
+        right,
+        Vec2::new(length, -depth),
+        Vec2::new(1.0, 0.0),
+        down,
+        dx,
+        layers,
+    );
+    (g, paddle)
 }

@@ -1,0 +1,183 @@
+//! Moving wave makers in the delta-SPH (issue 4, item 1): the wave height of a
+//! piston and a flap at small stroke against Biesel's transfer function, and no
+//! particle ever inside or behind the paddle at the largest strokes of the tables.
+
+use sph::probes::ProbeField;
+use sph::Solver;
+use tank::case::Case;
+use tank::math::{Real, PI};
+use tank::theory;
+use tank::wavemaker::Wavemaker;
+
+const G: Real = 9.81;
+
+fn case(text: &str) -> Case {
+    let c = Case::parse(text, "test.toml", &[]).expect("parses");
+    c.validate("test.toml").expect("valid");
+    c
+}
+
+/// A tank of depth 1 m with the given wave-maker table (`piston` or `flap`) and body.
+fn wavemaker_case(kind: &str, body: &str, length: Real, resolution: u32, t_end: Real) -> Case {
+    case(&format!(
+        "[tank]\ndepth = 1.0\nlength = {length}\n[wavemaker.{kind}]\n{body}\n[sph]\nresolution = {resolution}\n[output]\nt_end = {t_end}\ninterval = 0.1\n"
+    ))
+}
+
+/// Runs to t_end checking the guards after every step (the paddle guard among them);
+/// returns the solver and the number of steps.
+fn run_checked(c: &Case, t_end: Real, mut each: impl FnMut(&Solver)) -> Solver {
+    let mut s = Solver::from_case(c).expect("scene");
+    assert!(s.paddle.is_some(), "the scene has a paddle");
+    while s.t < t_end {
+        s.step();
+        if let Err(e) = s.check() {
+            panic!("after step {}: {e}", s.steps);
+        }
+        each(&s);
+    }
+    s
+}
+
+/// Mean crest-to-trough height of the zero-crossing waves of `eta` (about its mean)
+/// between the first and the last up-crossing; (height, number of waves).
+fn zero_crossing_height(eta: &[Real]) -> (Real, usize) {
+    let mean = eta.iter().sum::<Real>() / eta.len() as Real;
+    let d: Vec<Real> = eta.iter().map(|e| e - mean).collect();
+    let up: Vec<usize> = (1..d.len()).filter(|&i| d[i - 1] < 0.0 && d[i] >= 0.0).collect();
+    let mut hs = vec![];
+    for w in up.windows(2) {
+        let seg = &d[w[0]..w[1]];
+        let hi = seg.iter().cloned().fold(Real::MIN, Real::max);
+        let lo = seg.iter().cloned().fold(Real::MAX, Real::min);
+        hs.push(hi - lo);
+    }
+    (hs.iter().sum::<Real>() / hs.len().max(1) as Real, hs.len())
+}
+
+/// Wave height measured at x = 3, 4, 5 H against Biesel, for a wave maker at kH = 2
+/// (lambda = pi H, T = 1.45 s) with a ramp of one period, H/dx = 20 (lambda/dx = 63).
+/// Each probe's window starts one period after the ramp's end has reached it at the
+/// group velocity (x/c_g + tau + T) and ends before the reflection from the end wall
+/// could come back at the group velocity, (2L - x)/c_g, less one period.
+/// Returns the ratio measured/Biesel at each probe and the number of waves.
+fn biesel_ratio(kind: &str, law: &str) -> Vec<(Real, Real, usize)> {
+    let kh: Real = 2.0;
+    let lambda = 2.0 * PI / kh;
+    let omega = theory::omega_from_wavelength(lambda, 1.0, G);
+    let period = 2.0 * PI / omega;
+    let c = omega / kh;
+    let cg = 0.5 * c * (1.0 + 2.0 * kh / (2.0 * kh).sinh());
+    let length: Real = 9.5;
+    let probes = [3.0, 4.0, 5.0];
+    let t_end = probes
+        .iter()
+        .map(|&x| (2.0 * length - x) / cg - period)
+        .fold(Real::MAX, Real::min);
+    let body = format!("{law}\nwavelength = {lambda}\nramp = {period}");
+    let c = wavemaker_case(kind, &body, length, 20, t_end);
+    let wm = Wavemaker::new(c.wavemaker.as_ref().expect("wave maker"), 1.0, G);
+    let target = wm.biesel_wave_height(G);
+    let mut rec: Vec<Vec<(Real, Real)>> = vec![vec![]; probes.len()];
+    run_checked(&c, t_end, |s| {
+        if s.steps % 2 == 0 {
+            let f = ProbeField::new(&s.state.r, &s.state.rho, &s.eval.mass, s.eval.kernel, s.dx);
+            for (k, &x) in probes.iter().enumerate() {
+                rec[k].push((s.t, f.elevation(x).expect("water at the probe")));
+            }
+        }
+    });
+    probes
+        .iter()
+        .zip(&rec)
+        .map(|(&x, r)| {
+            let t0 = x / cg + 2.0 * period;
+            let eta: Vec<Real> = r.iter().filter(|(t, _)| *t >= t0).map(|p| p.1).collect();
+            let (h, n) = zero_crossing_height(&eta);
+            (x, h / target, n)
+        })
+        .collect()
+}
+
+fn assert_biesel(kind: &str, law: &str) {
+    let r = biesel_ratio(kind, law);
+    for &(x, ratio, n) in &r {
+        eprintln!("{kind}: x/H = {x}: H_w/Biesel = {ratio:.4} over {n} waves");
+    }
+    for &(x, ratio, n) in &r {
+        assert!(n >= 2, "{kind} at x/H = {x}: only {n} waves in the window");
+        assert!(
+            (ratio - 1.0).abs() < 0.10,
+            "{kind} at x/H = {x}: H_w/Biesel = {ratio:.4}, not within 10%"
+        );
+    }
+}
+
+/// Piston at S = 0.03 H, kH = 2: Biesel's H_w/S = 1.68, H_w = 0.05 H (steepness H_w/lambda = 1.6%).
+#[test]
+fn piston_wave_height_matches_biesel() {
+    assert_biesel("piston", "stroke = 0.03");
+}
+
+/// Flap hinged at the bottom at S = 0.05 H, kH = 2: Biesel's H_w/S = 1.04, H_w = 0.052 H.
+#[test]
+fn flap_wave_height_matches_biesel() {
+    assert_biesel("flap", "stroke = 0.05\nhinge_height = 0.0");
+}
+
+/// SW_03's piston: S = 1.3 H, lambda/H = 30 (T sqrt(g/H) = 30.4), ramp tau sqrt(g/H) = 15,
+/// H/dx = 10, run through the ramp and one full period at full stroke (t sqrt(g/H) = 46),
+/// with the guard (no particle behind the piston's face) after every step.
+#[test]
+fn piston_at_sw03_stroke_never_leaks() {
+    let ts = (1.0 / G).sqrt();
+    let c = wavemaker_case(
+        "piston",
+        &format!("stroke = 1.3\nwavelength = 30.0\nramp = {}", 15.0 * ts),
+        20.0,
+        10,
+        46.0 * ts,
+    );
+    let mut most: Real = 0.0;
+    let s = run_checked(&c, 46.0 * ts, |s| {
+        let m = s.eval.ghosts.motion[s.paddle.expect("paddle").body as usize];
+        most = most.max(m.pivot.x.abs());
+    });
+    // The piston did reach its full excursion S/2 (within 2%).
+    assert!(most > 0.98 * 0.65, "largest excursion {most:.3} m");
+    eprintln!("SW_03 piston: {} steps, largest excursion {most:.3} H", s.steps);
+}
+
+/// DW_04's flap: hinge at the bottom, S/H = 0.2, lambda/H = 2, tau sqrt(g/H) = 5, H/dx = 20,
+/// through the ramp and two periods at full stroke.
+#[test]
+fn flap_at_dw04_stroke_never_leaks() {
+    let ts = (1.0 / G).sqrt();
+    let t_end = 5.0 * ts + 2.0 * 1.13;
+    let c = wavemaker_case(
+        "flap",
+        &format!("stroke = 0.2\nhinge_height = 0.0\nwavelength = 2.0\nramp = {}", 5.0 * ts),
+        6.0,
+        20,
+        t_end,
+    );
+    let s = run_checked(&c, t_end, |_| {});
+    eprintln!("DW_04 flap: {} steps", s.steps);
+}
+
+/// DW_09's flap: hinge at 0.5 H (a fixed wall below), S/H = 0.04, lambda/H = 1,
+/// tau sqrt(g/H) = 3, H/dx = 20, through the ramp and three periods.
+#[test]
+fn flap_hinged_above_the_bottom_dw09_never_leaks() {
+    let ts = (1.0 / G).sqrt();
+    let t_end = 3.0 * ts + 3.0 * 0.80;
+    let c = wavemaker_case(
+        "flap",
+        &format!("stroke = 0.04\nhinge_height = 0.5\nwavelength = 1.0\nramp = {}", 3.0 * ts),
+        4.0,
+        20,
+        t_end,
+    );
+    let s = run_checked(&c, t_end, |_| {});
+    eprintln!("DW_09 flap: {} steps", s.steps);
+}
