@@ -8,10 +8,10 @@ use tank::math::{Real, Vec2};
 
 use crate::equations::{first_pass, second_pass, Fields, Rates, SchemeParams};
 use crate::ghosts::{BodyMotion, GhostLayer, MovingCorner};
-use tank::case::PaddleKind;
-use tank::wavemaker::{RigidMotion, Wavemaker};
 use crate::kernel::Kernel;
 use crate::neighbours::{CellGrid, NeighbourList};
+use tank::case::PaddleKind;
+use tank::wavemaker::{RigidMotion, Wavemaker};
 
 /// The state RK4 advances: positions, velocities, densities of the fluid particles.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -85,6 +85,9 @@ pub struct Guards {
     pub density_deviation: Real,
     /// Largest speed over c0 (default 1/3).
     pub speed_over_c0: Real,
+    /// Depth behind the paddle's face (m) past which a particle is reported as inside
+    /// the paddle (default 0: any particle behind the face).
+    pub behind_paddle: Real,
 }
 
 impl Default for Guards {
@@ -92,6 +95,7 @@ impl Default for Guards {
         Self {
             density_deviation: 0.05,
             speed_over_c0: 1.0 / 3.0,
+            behind_paddle: 0.0,
         }
     }
 }
@@ -548,8 +552,14 @@ impl Solver {
         let hydro = g * self.depth / (s.c0 * s.c0);
         let rho_tol = self.guards.density_deviation + hydro;
         let vmax = self.guards.speed_over_c0 * s.c0;
-        let x_lo = if self.paddle.is_some() { Real::NEG_INFINITY } else { -self.eval.kernel.support };
-        let paddle = self.paddle.map(|p| (p, self.eval.ghosts.motion[p.body as usize]));
+        let x_lo = if self.paddle.is_some() {
+            Real::NEG_INFINITY
+        } else {
+            -self.eval.kernel.support
+        };
+        let paddle = self
+            .paddle
+            .map(|p| (p, self.eval.ghosts.motion[p.body as usize]));
         let bad = (0..self.particles())
             .into_par_iter()
             .filter_map(|i| {
@@ -560,7 +570,7 @@ impl Solver {
                     format!("density deviation |rho - rho0|/rho0 = {:.4} above {:.4} (weak compressibility fails)", ((rho - s.rho0) / s.rho0).abs(), rho_tol)
                 } else if u.norm() > vmax {
                     format!("speed {:.4} m/s above c0/3 = {:.4} m/s", u.norm(), vmax)
-                } else if paddle.is_some_and(|(p, m)| behind_paddle(&p, &m, r)) {
+                } else if paddle.is_some_and(|(p, m)| depth_behind_paddle(&p, &m, r) > self.guards.behind_paddle) {
                     "inside the paddle or behind it (behind its face in the paddle's frame)".to_owned()
                 } else if r.y < -self.depth || r.x < x_lo || r.x > self.length || r.y > self.freeboard + self.depth {
                     "escaped the tank (inside a wall or beyond it)".to_owned()
@@ -581,6 +591,16 @@ impl Solver {
                 quantity,
             }),
         }
+    }
+
+    /// The particle deepest behind the paddle's face now: (depth (m), positive behind
+    /// the face, and its index); None without a paddle.
+    pub fn deepest_behind_paddle(&self) -> Option<(Real, usize)> {
+        let p = self.paddle?;
+        let m = self.eval.ghosts.motion[p.body as usize];
+        (0..self.particles())
+            .map(|i| (depth_behind_paddle(&p, &m, self.state.r[i]), i))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
     }
 
     /// Kinetic energy per unit width and unit density, sum 1/2 V0 |u|^2 with V0 = m/rho0 (m^4/s^2).
@@ -650,13 +670,13 @@ fn unplace(m: &RigidMotion, r: Vec2) -> Vec2 {
     m.pivot_rest + Vec2::new(c * d.x + s * d.y, -s * d.x + c * d.y)
 }
 
-/// True if `r` lies behind the paddle's face (x < 0 in the paddle's rest frame),
-/// or behind the fixed wall x = 0 below a flap's hinge.
-pub fn behind_paddle(p: &Paddle, m: &RigidMotion, r: Vec2) -> bool {
+/// How far `r` lies behind the paddle's face (m; -x in the paddle's rest frame, so
+/// negative in front of it), or behind the fixed wall x = 0 below a flap's hinge.
+pub fn depth_behind_paddle(p: &Paddle, m: &RigidMotion, r: Vec2) -> Real {
     if r.y < p.hinge_y {
-        return r.x < 0.0;
+        return -r.x;
     }
-    unplace(m, r).x < 0.0
+    -unplace(m, r).x
 }
 
 #[inline]
