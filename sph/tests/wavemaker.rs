@@ -234,3 +234,66 @@ fn flap_hinged_above_the_bottom_dw09_never_leaks() {
     let s = run_checked(&c, t_end, |_| {});
     eprintln!("DW_09 flap: {} steps", s.steps);
 }
+
+/// The geometry of the ghosts as the paddle moves (no time stepping): at 200 instants
+/// through the ramp and a period, every ghost lies outside the water's domain (behind
+/// the paddle's face, below the bottom or beyond the end wall) and every interpolation
+/// node inside it (in front of the face, above the bottom, before the end wall), so no
+/// ghost ever samples the void behind the paddle. In particular the bottom's ghosts
+/// behind the piston's foot are mirrored through the moving corner, and those in
+/// front of it across the bottom. Piston at SW_03's stroke, flaps of DW_04 and DW_09.
+#[test]
+fn ghosts_outside_and_nodes_inside_the_water_as_the_paddle_moves() {
+    let ts = (1.0 / G).sqrt();
+    for (kind, law, tau, period) in [
+        ("piston", "stroke = 1.3\nwavelength = 30.0", 15.0 * ts, 9.7),
+        (
+            "flap",
+            "stroke = 0.2\nhinge_height = 0.0\nwavelength = 2.0",
+            5.0 * ts,
+            1.13,
+        ),
+        (
+            "flap",
+            "stroke = 0.04\nhinge_height = 0.5\nwavelength = 1.0",
+            3.0 * ts,
+            0.80,
+        ),
+    ] {
+        let c = wavemaker_case(kind, &format!("{law}\nramp = {tau}"), 4.0, 10, 1.0);
+        let mut s = Solver::from_case(&c).expect("scene");
+        let p = s.paddle.expect("paddle");
+        let (h, l) = (s.depth, s.length);
+        let eps = 1e-9;
+        let mut corner_ghosts = 0usize;
+        for step in 0..200 {
+            let t = (tau + period) * step as Real / 199.0;
+            s.eval.ghosts.place(t);
+            let gl = &s.eval.ghosts;
+            let m = gl.motion[p.body as usize];
+            let inside = |r: tank::math::Vec2| {
+                sph::solver::depth_behind_paddle(&p, &m, r) < -eps
+                    && r.y > -h + eps
+                    && r.x < l - eps
+            };
+            for g in 0..gl.len() {
+                assert!(
+                    !inside(gl.pos[g]),
+                    "{kind} t = {t:.3}: ghost {g} at {:?} in the water",
+                    gl.pos[g]
+                );
+                assert!(
+                    inside(gl.node[g]),
+                    "{kind} t = {t:.3}: node of ghost {g} at {:?} not in the water",
+                    gl.node[g]
+                );
+                if gl.mirror[g] != gl.rest_mirror[g] {
+                    corner_ghosts += 1;
+                }
+            }
+        }
+        if kind == "piston" {
+            assert!(corner_ghosts > 0, "the moving corner was used");
+        }
+    }
+}
