@@ -297,3 +297,33 @@ fn ghosts_outside_and_nodes_inside_the_water_as_the_paddle_moves() {
         }
     }
 }
+
+/// The moving ghosts keep the results independent of the thread count: a piston
+/// (moving corner) and a flap hinged above the bottom, 60 steps on 1 and 2 threads.
+#[test]
+fn identical_results_for_one_and_two_threads_with_a_paddle() {
+    for (kind, law) in [
+        ("piston", "stroke = 0.3\nwavelength = 3.0\nramp = 0.5"),
+        (
+            "flap",
+            "stroke = 0.1\nhinge_height = 0.5\nwavelength = 2.0\nramp = 0.5",
+        ),
+    ] {
+        let c = wavemaker_case(kind, law, 3.0, 10, 1.0);
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("pool");
+            pool.install(|| {
+                let mut s = Solver::from_case(&c).expect("scene");
+                for _ in 0..60 {
+                    s.step();
+                }
+                (s.state.clone(), s.id.clone())
+            })
+        };
+        let (a, b) = (run(1), run(2));
+        assert!(a == b, "{kind}: states differ between 1 and 2 threads");
+    }
+}
