@@ -95,10 +95,29 @@ pub fn renormalization(b: &Mat2) -> Mat2 {
 /// L_i sum_j (rho_j - rho_i) grad_i W_ij V_j.
 #[inline]
 pub fn first_pass(i: usize, neighbours: &[u32], f: &Fields, k: &Kernel) -> FirstPass {
-    let ri = f.r[i];
     let rhoi = f.rho[i];
-    let mut b = Mat2::zeros();
     let mut g = Vec2::zeros();
+    let b = renormalization_sum(i, neighbours, f, k, |j, gw| g += (f.rho[j] - rhoi) * gw);
+    let l = renormalization(&b);
+    FirstPass {
+        grad_rho: l * g,
+        lambda_min: symmetric_min_eigenvalue(&b),
+        l,
+    }
+}
+
+/// B_i = sum_j r_ji (x) grad_i W_ij V_j, the matrix whose inverse is L_i; `also(j, grad_i W_ij V_j)`
+/// is called for every neighbour within the support, for the sums that go with it.
+#[inline]
+pub fn renormalization_sum(
+    i: usize,
+    neighbours: &[u32],
+    f: &Fields,
+    k: &Kernel,
+    mut also: impl FnMut(usize, Vec2),
+) -> Mat2 {
+    let ri = f.r[i];
+    let mut b = Mat2::zeros();
     for &j in neighbours {
         let j = j as usize;
         let rij = ri - f.r[j];
@@ -109,14 +128,9 @@ pub fn first_pass(i: usize, neighbours: &[u32], f: &Fields, k: &Kernel) -> First
         let gw = fw * rij * f.vol[j];
         // r_ji (x) grad W = -r_ij (x) grad W.
         b -= rij * gw.transpose();
-        g += (f.rho[j] - rhoi) * gw;
+        also(j, gw);
     }
-    let l = renormalization(&b);
-    FirstPass {
-        grad_rho: l * g,
-        lambda_min: symmetric_min_eigenvalue(&b),
-        l,
-    }
+    b
 }
 
 /// The time derivatives of one fluid particle.

@@ -6,7 +6,7 @@ use rayon::prelude::*;
 use tank::case::{Case, InitialCondition};
 use tank::math::{Real, Vec2};
 
-use crate::equations::{first_pass, second_pass, Fields, Rates, SchemeParams};
+use crate::equations::{first_pass, renormalization_sum, second_pass, Fields, Rates, SchemeParams};
 use crate::ghosts::{BodyMotion, GhostLayer, MovingCorner};
 use crate::kernel::Kernel;
 use crate::neighbours::{CellGrid, NeighbourList};
@@ -288,20 +288,11 @@ impl Evaluator {
         (0..n)
             .into_par_iter()
             .map(|i| {
-                let (ri, ui) = (f.r[i], f.u[i]);
-                let mut b = tank::math::Mat2::zeros();
+                let ui = f.u[i];
                 let mut g = tank::math::Mat2::zeros(); // sum (u_j - u_i) (x) grad W V_j
-                for &j in self.list.of(i) {
-                    let j = j as usize;
-                    let rij = ri - f.r[j];
-                    let (_, fw) = k.w_and_f(rij.norm_squared());
-                    if fw == 0.0 {
-                        continue;
-                    }
-                    let gw = fw * rij * f.vol[j];
-                    b -= rij * gw.transpose();
-                    g += (f.u[j] - ui) * gw.transpose();
-                }
+                let b = renormalization_sum(i, self.list.of(i), &f, &k, |j, gw| {
+                    g += (f.u[j] - ui) * gw.transpose()
+                });
                 // grad u = G L (row a: grad of u_a); curl = du_y/dx - du_x/dy.
                 let gu = g * crate::equations::renormalization(&b).transpose();
                 gu[(1, 0)] - gu[(0, 1)]
@@ -329,15 +320,8 @@ impl Evaluator {
                     return false;
                 }
                 let ri = f.r[i];
-                let mut b = tank::math::Mat2::zeros();
                 let mut c = Vec2::zeros();
-                for &j in self.list.of(i) {
-                    let rij = ri - f.r[j as usize];
-                    let (_, fw) = k.w_and_f(rij.norm_squared());
-                    let gw = fw * rij * f.vol[j as usize];
-                    b -= rij * gw.transpose();
-                    c += gw;
-                }
+                let b = renormalization_sum(i, self.list.of(i), &f, &k, |_, gw| c += gw);
                 let nu = -(crate::equations::renormalization(&b) * c);
                 if nu.norm() == 0.0 {
                     return true;
