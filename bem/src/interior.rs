@@ -1,12 +1,18 @@
 //! Evaluation of phi, velocity and pressure at points inside the fluid, from
 //! phi(x) = int (G dphi/dn - phi dG/dn) ds (c = 1), accurate close to the
 //! boundary by (a) adaptive subdivision of the elements near the point and (b)
-//! subtraction of a known field: the linear field phi_L = phi_0 + u_0.(y - x_0)
-//! of the nearest boundary node, which the polygon's integral identity
-//! reproduces exactly, so that only the small remainder phi - phi_L is integrated.
+//! subtraction of a known harmonic field: the second-order Taylor field
+//! phi_Q = phi_0 + u_0.(y - x_0) + (y - x_0).A (y - x_0)/2 of the nearest
+//! boundary node x_0 (A the symmetric, trace-free velocity gradient, from the
+//! velocities of the node's two neighbours), which Green's identity reproduces
+//! exactly, so that only the remainder phi - phi_Q, O(r^3) near x_0, is
+//! interpolated linearly and integrated. Subtracting only the linear field
+//! leaves the O(h^2 phi'') interpolation error of the data on the elements next
+//! to the point, whose velocity (kernel ~ 1/r^2) costs 1.1e-3 of the maximum at
+//! half an element from the boundary on the test of `tests/interior.rs`.
 
 use rayon::prelude::*;
-use tank::math::{Real, Vec2};
+use tank::math::{Mat2, Real, Vec2};
 
 use crate::green::gradient_integrals;
 use crate::stepping::Flow;
@@ -35,7 +41,7 @@ pub fn evaluate_one(flow: &Flow, g: Real, x: Vec2) -> PointValue {
     let b = &flow.boundary;
     let f = &flow.field;
     let m = b.len();
-    // Nearest boundary node: its linear field is subtracted.
+    // Nearest boundary node: its second-order Taylor field is subtracted.
     let (k, _) = b
         .points
         .iter()
@@ -45,22 +51,29 @@ pub fn evaluate_one(flow: &Flow, g: Real, x: Vec2) -> PointValue {
     let x0 = b.points[k];
     let u0 = flow.velocity[k];
     let phi0 = f.phi[k];
-    let lin = |y: Vec2| phi0 + u0.dot(&(y - x0));
+    let a = velocity_gradient(flow, k);
+    let quad = |y: Vec2| {
+        let r = y - x0;
+        phi0 + u0.dot(&r) + 0.5 * r.dot(&(a * r))
+    };
+    let quad_grad = |y: Vec2| u0 + a * (y - x0);
     let (pt0, have_t) = match &flow.dfield {
         Some(d) => (d.phi[k], true),
         None => (0.0, false),
     };
-    let mut phi = lin(x);
-    let mut vel = u0;
+    let mut phi = quad(x);
+    let mut vel = quad_grad(x);
     let mut phit = pt0;
     for e in 0..m {
         let (i0, i1) = b.element_points(e);
         let (pa, pb) = b.element(e);
         let n = b.normal(e);
         let r = gradient_integrals(x, pa, pb);
-        let ql = u0.dot(&n);
-        let (dq0, dq1) = (f.q[e][0] - ql, f.q[e][1] - ql);
-        let (dp0, dp1) = (f.phi[i0] - lin(pa), f.phi[i1] - lin(pb));
+        let (dq0, dq1) = (
+            f.q[e][0] - quad_grad(pa).dot(&n),
+            f.q[e][1] - quad_grad(pb).dot(&n),
+        );
+        let (dp0, dp1) = (f.phi[i0] - quad(pa), f.phi[i1] - quad(pb));
         let v = &r.values;
         phi += v.g0 * dq0 + v.g1 * dq1 - v.h0 * dp0 - v.h1 * dp1;
         vel += r.gg0 * dq0 + r.gg1 * dq1 - r.hg0 * dp0 - r.hg1 * dp1;
@@ -80,4 +93,24 @@ pub fn evaluate_one(flow: &Flow, g: Real, x: Vec2) -> PointValue {
         velocity: vel,
         pressure,
     }
+}
+
+/// The velocity gradient at boundary point k, symmetric and trace-free
+/// (A = [[a, b], [b, -a]], potential flow), from the central difference of the
+/// velocities of its two neighbours along the boundary: A d = du with
+/// d = x_{k+1} - x_{k-1}, du = u_{k+1} - u_{k-1}, exact to O(h^2) for equal
+/// spacing. Zero if the neighbours coincide.
+fn velocity_gradient(flow: &Flow, k: usize) -> Mat2 {
+    let m = flow.boundary.len();
+    let (kp, km) = ((k + 1) % m, (k + m - 1) % m);
+    let d = flow.boundary.points[kp] - flow.boundary.points[km];
+    let du = flow.velocity[kp] - flow.velocity[km];
+    let d2 = d.norm_squared();
+    if d2 <= 0.0 {
+        return Mat2::zeros();
+    }
+    // [[d_x, d_y], [-d_y, d_x]] (a, b) = (du_x, du_y).
+    let a = (d.x * du.x - d.y * du.y) / d2;
+    let b = (d.y * du.x + d.x * du.y) / d2;
+    Mat2::new(a, b, b, -a)
 }

@@ -20,16 +20,15 @@ fn grad(p: Vec2) -> Vec2 {
     )
 }
 
-/// A tank 3 x 1 with a wavy free surface (y = 0.05 sin x) and 20 elements per unit length.
-fn flow(solved: bool) -> (Flow, f64) {
-    let n = 60;
+/// A tank 3 x 1 with a wavy free surface (y = 0.05 sin x) and n/3 elements per unit length.
+fn flow(solved: bool, n: usize) -> (Flow, f64) {
     let fs: Vec<Vec2> = (0..=n)
         .map(|j| {
             let x = 3.0 * j as f64 / n as f64;
             Vec2::new(x, 0.05 * x.sin())
         })
         .collect();
-    let ds = 0.05;
+    let ds = 3.0 / n as f64;
     let sp = WallSpacing {
         vertical: ds,
         bottom: ds,
@@ -70,8 +69,8 @@ fn max_error(f: &Flow, h: f64) -> (f64, f64) {
     let mut pts = Vec::new();
     for i in 1..30 {
         let x = 0.1 * i as f64;
-        pts.push(Vec2::new(x + 0.013, 0.05 * x.sin() - 0.5 * h));
-        pts.push(Vec2::new(x + 0.025, -1.0 + 0.5 * h));
+        pts.push(Vec2::new(x + 0.26 * h, 0.05 * x.sin() - 0.5 * h));
+        pts.push(Vec2::new(x + 0.5 * h, -1.0 + 0.5 * h));
     }
     for i in 1..9 {
         let y = -0.1 * i as f64;
@@ -92,24 +91,42 @@ fn max_error(f: &Flow, h: f64) -> (f64, f64) {
 /// With the exact boundary data, the interior velocity half an element from the
 /// boundary is within 1e-3 of the field's maximum velocity.
 ///
-/// NOT MET: measured 1.11e-3 (at (0.113, -0.020), two elements from the
-/// free-surface/wall corner; 7e-4 elsewhere under the free surface). The linear
-/// interpolation of exact nodal data is not the discrete operator's own
-/// solution; with solved data (next test) the error is 6.8e-4.
+/// Measured 3.65e-4 (at (1.613, 0.025), under the free surface). With only the
+/// nearest node's linear field subtracted it was 1.11e-3 (at (0.113, -0.020)):
+/// the O(h^2 phi'') error of the linear interpolation of the data on the
+/// elements next to the point; the second-order Taylor field removes it.
 #[test]
-#[ignore = "measured 1.11e-3 of the maximum velocity, target 1e-3"]
 fn interior_velocity_near_the_boundary_exact_data() {
-    let (f, h) = flow(false);
+    let (f, h) = flow(false, 60);
     let (eu, ep) = max_error(&f, h);
     eprintln!("interior (exact boundary data): velocity error {eu:.2e} of max, phi error {ep:.2e}");
     assert!(eu < 1e-3, "{eu:.3e}");
+}
+
+/// The same error, points always half an element from the boundary, falls at
+/// second order with the element length (measured 3.65e-4, 9.12e-5, 2.28e-5 at
+/// 60, 120, 240 free-surface elements: ratios 4.0): ratio above 3 per halving.
+#[test]
+fn interior_velocity_error_is_second_order() {
+    let e: Vec<f64> = [60, 120]
+        .iter()
+        .map(|&n| {
+            let (f, h) = flow(false, n);
+            max_error(&f, h).0
+        })
+        .collect();
+    eprintln!(
+        "interior error at 60, 120 elements: {:.3e} {:.3e}",
+        e[0], e[1]
+    );
+    assert!(e[0] / e[1] > 3.0, "{e:?}");
 }
 
 /// With the boundary data solved by the BEM (phi given on the free surface,
 /// dphi/dn on the walls), the same points within 1e-3 too.
 #[test]
 fn interior_velocity_near_the_boundary_solved_data() {
-    let (f, h) = flow(true);
+    let (f, h) = flow(true, 60);
     let (eu, ep) = max_error(&f, h);
     eprintln!(
         "interior (solved boundary data): velocity error {eu:.2e} of max, phi error {ep:.2e}"
