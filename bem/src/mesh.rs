@@ -105,8 +105,71 @@ pub enum Paddle {
 pub struct WallSpacing {
     /// Element length on the paddle and the end wall (m).
     pub vertical: Real,
-    /// Element length on the bottom (m).
+    /// Element length on the bottom (m), when `bottom_grading` is None.
     pub bottom: Real,
+    /// Graded bottom elements (variable spacing); the end wall then takes the
+    /// local bottom spacing, capped at a tenth of the depth, if that is longer than `vertical`.
+    pub bottom_grading: Option<Grading>,
+}
+
+/// A graded element length along x: `fine` up to `fine_end`, then growing by
+/// the factor `growth` per element (length fine + (growth - 1)(x - fine_end))
+/// up to `coarse`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grading {
+    /// Element length up to `fine_end` (m).
+    pub fine: Real,
+    /// Longest element (m).
+    pub coarse: Real,
+    /// Ratio of neighbouring element lengths in the transition (> 1).
+    pub growth: Real,
+    /// End of the fine region (m).
+    pub fine_end: Real,
+}
+
+impl Grading {
+    /// The element length wanted at x (m).
+    pub fn spacing(&self, x: Real) -> Real {
+        let d = (x - self.fine_end).max(0.0);
+        (self.fine + (self.growth - 1.0) * d).min(self.coarse.max(self.fine))
+    }
+
+    /// Node positions from s0 to s1 (both included, at least 3) along a
+    /// coordinate s whose element length is `spacing(x(s))`: marched from s0,
+    /// then stretched uniformly so that the last lands on s1.
+    pub fn positions(&self, s0: Real, s1: Real, x_of: impl Fn(Real) -> Real) -> Vec<Real> {
+        let mut p = vec![s0];
+        let mut s = s0;
+        while s < s1 {
+            s += self.spacing(x_of(s));
+            p.push(s);
+        }
+        // End on the nearer of the last two marched positions.
+        let n = p.len();
+        if n > 3 && (p[n - 2] - s1).abs() < (p[n - 1] - s1).abs() {
+            p.pop();
+        }
+        while p.len() < 3 {
+            p.push(s1);
+        }
+        let last = *p.last().expect("non-empty");
+        let scale = if last > s0 {
+            (s1 - s0) / (last - s0)
+        } else {
+            0.0
+        };
+        let n = p.len();
+        p.iter()
+            .enumerate()
+            .map(|(i, &v)| {
+                if scale > 0.0 {
+                    s0 + (v - s0) * scale
+                } else {
+                    s0 + (s1 - s0) * i as Real / (n - 1) as Real
+                }
+            })
+            .collect()
+    }
 }
 
 fn segments(len: Real, ds: Real) -> usize {
@@ -138,19 +201,31 @@ pub fn build(
     };
     // Bottom, left to right.
     let bl = length - bottom_left.x;
-    let nb = segments(bl, spacing.bottom);
-    for i in 0..nb {
-        points.push(Vec2::new(
-            bottom_left.x + bl * i as Real / nb as Real,
-            -depth,
-        ));
+    let bottom_x: Vec<Real> = match spacing.bottom_grading {
+        Some(g) => {
+            let mut v = g.positions(bottom_left.x, length, |x| x);
+            v.pop();
+            v
+        }
+        None => {
+            let nb = segments(bl, spacing.bottom);
+            (0..nb)
+                .map(|i| bottom_left.x + bl * i as Real / nb as Real)
+                .collect()
+        }
+    };
+    for x in bottom_x {
+        points.push(Vec2::new(x, -depth));
         side.push(Side::Wall);
         dirichlet.push(false);
     }
     // End wall, up to (not including) the free-surface corner.
     let top_r = fs[nfs - 1];
     let hr = top_r.y + depth;
-    let nr = segments(hr, spacing.vertical);
+    let end_ds = spacing.bottom_grading.map_or(spacing.vertical, |g| {
+        spacing.vertical.max(g.spacing(length).min(0.1 * depth))
+    });
+    let nr = segments(hr, end_ds);
     for i in 0..nr {
         points.push(Vec2::new(length, -depth + hr * i as Real / nr as Real));
         side.push(Side::Wall);
@@ -222,4 +297,69 @@ pub fn paddle_x_at(motion: &RigidMotion, depth: Real, y: Real) -> Real {
     let p1 = motion.place(Vec2::new(0.0, 0.0));
     let s = (y - p0.y) / (p1.y - p0.y);
     p0.x + s * (p1.x - p0.x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The graded positions: fine up to fine_end, neighbouring lengths within
+    /// the growth ratio (plus the uniform stretch to land on the end, under one
+    /// element in the whole length), the coarse length reached, the ends exact.
+    #[test]
+    fn grading_positions() {
+        let g = Grading {
+            fine: 0.01,
+            coarse: 0.25,
+            growth: 1.05,
+            fine_end: 3.0,
+        };
+        let p = g.positions(0.0, 20.0, |x| x);
+        assert_eq!(p[0], 0.0);
+        assert!((p[p.len() - 1] - 20.0).abs() < 1e-12);
+        let d: Vec<Real> = p.windows(2).map(|w| w[1] - w[0]).collect();
+        let stretch = 20.0 / (20.0 - 0.25);
+        for w in d.windows(2) {
+            assert!(
+                w[1] / w[0] < 1.05 + 1e-9 && w[1] / w[0] > 1.0 - 1e-9,
+                "{w:?}"
+            );
+        }
+        for (i, &di) in d.iter().enumerate() {
+            if p[i + 1] < 3.0 {
+                assert!(
+                    (di - 0.01).abs() < 0.01 * (stretch - 1.0) + 0.01 * 0.02,
+                    "{i}: {di}"
+                );
+            }
+        }
+        assert!(
+            (d[d.len() - 1] - 0.25).abs() < 0.25 * 0.02,
+            "{}",
+            d[d.len() - 1]
+        );
+        // 300 fine + ln(25)/ln(1.05) = 66 in the transition (4.8 m) + 12.2 m / 0.25 = 49.
+        assert!((p.len() as i64 - 1 - 415).abs() <= 3, "{}", p.len());
+    }
+
+    /// A graded bottom: the boundary keeps its closed-polygon identity (volume of the rest tank).
+    #[test]
+    fn graded_bottom_volume() {
+        let fs: Vec<Vec2> = (0..=100).map(|j| Vec2::new(0.1 * j as Real, 0.0)).collect();
+        let sp = WallSpacing {
+            vertical: 0.05,
+            bottom: 0.05,
+            bottom_grading: Some(Grading {
+                fine: 0.05,
+                coarse: 0.5,
+                growth: 1.1,
+                fine_end: 2.0,
+            }),
+        };
+        let b = build(&fs, 1.0, 10.0, Paddle::Piston, RigidMotion::fixed(), sp);
+        assert!((b.volume() - 10.0).abs() < 1e-12, "{}", b.volume());
+        // Bottom: 40 fine + ln(10)/ln(1.1) = 24 in the transition (4.5 m) + 3.5 m / 0.5 = 7.
+        let nb = b.points.iter().filter(|p| p.y == -1.0).count();
+        assert!((nb as i64 - 71).abs() <= 3, "{nb}");
+    }
 }

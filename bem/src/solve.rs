@@ -214,6 +214,7 @@ mod tests {
                 let sp = WallSpacing {
                     vertical: 2.0 / n as Real,
                     bottom: 2.0 / n as Real,
+                    bottom_grading: None,
                 };
                 let b = build(&fs, 1.0, 2.0, Paddle::None, RigidMotion::fixed(), sp);
                 let sys = System::new(&b);
@@ -276,6 +277,7 @@ mod twins {
         let sp = WallSpacing {
             vertical: 0.1,
             bottom: 0.2,
+            bottom_grading: None,
         };
         let b = build(&fs, 1.0, 3.0, Paddle::Piston, RigidMotion::fixed(), sp);
         let p = System::assemble(&b, true);

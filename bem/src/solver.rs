@@ -10,7 +10,7 @@ use tank::output::{write_surface, SeriesWriter, Summary};
 use tank::theory;
 use tank::wavemaker::Wavemaker;
 
-use crate::mesh::{Paddle, WallSpacing};
+use crate::mesh::{Grading, Paddle, WallSpacing};
 use crate::stepping::{Beach, Energy, Flow, SurfaceState, TankModel};
 use crate::surface;
 use crate::{BemError, RunOptions};
@@ -39,7 +39,54 @@ pub struct Simulation {
     pub period: Real,
     /// Why dt has its value.
     pub dt_rule: String,
+    /// The variable node spacing, if the case asks for it (`bem.coarse_spacing` > 0).
+    pub front: Option<FrontGrading>,
     last_power: Option<Real>,
+}
+
+/// Variable node spacing that follows the wave front: fine nodes up to
+/// x = speed t + margin, growing to coarse ones beyond (the same rule for the
+/// bottom, with its fine length multiplied by `bem.bottom_coarsening`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrontGrading {
+    /// Free-surface element length where the waves are (m).
+    pub fine: Real,
+    /// Free-surface element length on water the waves have not reached (m).
+    pub coarse: Real,
+    /// Ratio of neighbouring element lengths in the transition.
+    pub growth: Real,
+    /// Speed of the end of the fine region (m/s).
+    pub speed: Real,
+    /// Fine region beyond speed t (m).
+    pub margin: Real,
+    /// Bottom element length over the free-surface one.
+    pub bottom_factor: Real,
+}
+
+impl FrontGrading {
+    /// End of the fine region at time t (m).
+    pub fn fine_end(&self, t: Real) -> Real {
+        self.speed * t + self.margin
+    }
+    /// The free-surface grading at time t.
+    pub fn surface(&self, t: Real) -> Grading {
+        Grading {
+            fine: self.fine,
+            coarse: self.coarse,
+            growth: self.growth,
+            fine_end: self.fine_end(t),
+        }
+    }
+    /// The bottom grading at time t.
+    pub fn bottom(&self, t: Real) -> Grading {
+        let fine = self.fine * self.bottom_factor;
+        Grading {
+            fine,
+            coarse: self.coarse.max(fine),
+            growth: self.growth,
+            fine_end: self.fine_end(t),
+        }
+    }
 }
 
 impl Simulation {
@@ -59,8 +106,28 @@ impl Simulation {
             None => (len, theory::omega_from_wavelength(len, h, g)),
         };
         let dx = lambda / npw;
-        let nfs = ((len / dx).round() as usize).max(8) + 1;
-        let dxs = len / (nfs - 1) as Real;
+        let front = (params.coarse_spacing > dx).then(|| {
+            let speed = if params.front_speed > 0.0 {
+                params.front_speed
+            } else {
+                theory::group_velocity(2.0 * PI / lambda, h, g)
+            };
+            FrontGrading {
+                fine: dx,
+                coarse: params.coarse_spacing,
+                growth: params.spacing_growth,
+                speed,
+                margin: params.front_margin * lambda,
+                bottom_factor: params.bottom_coarsening,
+            }
+        });
+        let (nfs, dxs) = match &front {
+            Some(_) => (0, dx),
+            None => {
+                let nfs = ((len / dx).round() as usize).max(8) + 1;
+                (nfs, len / (nfs - 1) as Real)
+            }
+        };
         let (paddle, wavemaker) = match &case.wavemaker {
             None => (Paddle::None, None),
             Some(spec) => {
@@ -75,6 +142,7 @@ impl Simulation {
         let spacing = WallSpacing {
             vertical: dxs.min(h / 10.0),
             bottom: dxs * params.bottom_coarsening,
+            bottom_grading: front.map(|f| f.bottom(0.0)),
         };
         let beach = (params.beach_length > 0.0).then_some(Beach {
             start: len - params.beach_length,
@@ -89,9 +157,18 @@ impl Simulation {
             spacing,
             beach,
         };
-        let nodes: Vec<Vec2> = (0..nfs)
-            .map(|j| Vec2::new(len * j as Real / (nfs - 1) as Real, 0.0))
-            .collect();
+        let nodes: Vec<Vec2> = match &front {
+            Some(f) => f
+                .surface(0.0)
+                .positions(0.0, len, |x| x)
+                .into_iter()
+                .map(|x| Vec2::new(x, 0.0))
+                .collect(),
+            None => (0..nfs)
+                .map(|j| Vec2::new(len * j as Real / (nfs - 1) as Real, 0.0))
+                .collect(),
+        };
+        let nfs = nodes.len();
         let phi = match &case.initial {
             Some(InitialCondition::StandingWave(s)) => {
                 // Eq. (8) on y = 0: phi_0 = -(A g/omega) cos kx.
@@ -134,6 +211,7 @@ impl Simulation {
             resolution: npw,
             period,
             dt_rule: rule,
+            front,
             last_power: None,
         })
     }
@@ -167,7 +245,16 @@ impl Simulation {
             });
         }
         if self.regrid_every > 0 && self.steps % self.regrid_every as u64 == 0 {
-            surface::regrid(&mut next.nodes, &mut next.phi);
+            match &self.front {
+                Some(f) => {
+                    let (nodes, phi) =
+                        surface::regrid_graded(&next.nodes, &next.phi, &f.surface(self.t));
+                    next.nodes = nodes;
+                    next.phi = phi;
+                    self.model.spacing.bottom_grading = Some(f.bottom(self.t));
+                }
+                None => surface::regrid(&mut next.nodes, &mut next.phi),
+            }
         }
         if self.smooth_every > 0 && self.steps % self.smooth_every as u64 == 0 {
             let mut xs: Vec<Real> = next.nodes.iter().map(|p| p.x).collect();
@@ -338,10 +425,35 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
     put("regrid_every", sim.regrid_every.into());
     put("smooth_every", sim.smooth_every.into());
     put("smoothing", "Longuet-Higgins & Cokelet five-point".into());
-    put(
-        "regridding",
-        "clamped cubic spline, uniform arc length".into(),
-    );
+    match &sim.front {
+        None => {
+            put(
+                "regridding",
+                "clamped cubic spline, uniform arc length".into(),
+            );
+            put("spacing", "uniform".into());
+        }
+        Some(f) => {
+            put(
+                "regridding",
+                "clamped cubic spline, graded arc length (variable spacing)".into(),
+            );
+            put(
+                "spacing",
+                format!(
+                    "variable: {:.4e} m up to x = {:.4} m/s t + {:.4} m, then x{} per element up to {:.4e} m (bottom: x{} the fine length)",
+                    f.fine, f.speed, f.margin, f.growth, f.coarse, f.bottom_factor
+                )
+                .into(),
+            );
+            put("fine_spacing_m", f.fine.into());
+            put("coarse_spacing_m", f.coarse.into());
+            put("front_speed_m_s", f.speed.into());
+            put("front_margin_m", f.margin.into());
+            put("spacing_growth", f.growth.into());
+            put("fine_end_at_t_end_m", f.fine_end(sim.t).into());
+        }
+    }
     put("free_surface_nodes", sim.state.nodes.len().into());
     put("dt_rule", sim.dt_rule.clone().into());
     put("max_relative_volume_drift", max_vol_drift.into());

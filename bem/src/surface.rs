@@ -180,6 +180,48 @@ pub fn regrid(p: &mut [Vec2], phi: &mut [Real]) {
     }
 }
 
+/// Redistributes the nodes along cubic splines of x(s), y(s) and phi(s) with
+/// the element length `grading.spacing(x)` (variable spacing; the number of
+/// nodes follows the grading); the end nodes stay where they are.
+pub fn regrid_graded(
+    p: &[Vec2],
+    phi: &[Real],
+    grading: &crate::mesh::Grading,
+) -> (Vec<Vec2>, Vec<Real>) {
+    let n = p.len();
+    if n < 4 {
+        return (p.to_vec(), phi.to_vec());
+    }
+    let s = arc_length(p);
+    let xs: Vec<Real> = p.iter().map(|v| v.x).collect();
+    let ys: Vec<Real> = p.iter().map(|v| v.y).collect();
+    let clamp = |f: &[Real]| {
+        let d = derivative(&s, f);
+        Spline::with_ends(&s, f, Some((d[0], d[n - 1])))
+    };
+    let sx = clamp(&xs);
+    let sy = clamp(&ys);
+    let sp = clamp(phi);
+    let total = s[n - 1];
+    let at = grading.positions(0.0, total, |t| sx.at(t));
+    let m = at.len();
+    let mut q = Vec::with_capacity(m);
+    let mut f = Vec::with_capacity(m);
+    for (j, &t) in at.iter().enumerate() {
+        if j == 0 {
+            q.push(p[0]);
+            f.push(phi[0]);
+        } else if j == m - 1 {
+            q.push(p[n - 1]);
+            f.push(phi[n - 1]);
+        } else {
+            q.push(Vec2::new(sx.at(t), sy.at(t)));
+            f.push(sp.at(t));
+        }
+    }
+    (q, f)
+}
+
 /// How the five-point filter is extended past an end node (on a wall).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum WallSymmetry {
@@ -284,6 +326,37 @@ pub fn elevation_at(p: &[Vec2], x: Real) -> Real {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Graded regridding keeps the nodes and phi on the curve (cubic-spline
+    /// error, about 1e-9 here for 0.01 spacing), the ends in place, and takes
+    /// the number of nodes of the grading.
+    #[test]
+    fn graded_regrid_stays_on_the_curve() {
+        let y = |x: Real| 0.01 * (2.0 * std::f64::consts::PI * x).sin();
+        let ph = |x: Real| (1.3 * x).cos();
+        let p: Vec<Vec2> = (0..=1000)
+            .map(|j| {
+                let x = 0.01 * j as Real;
+                Vec2::new(x, y(x))
+            })
+            .collect();
+        let phi: Vec<Real> = p.iter().map(|v| ph(v.x)).collect();
+        let g = crate::mesh::Grading {
+            fine: 0.02,
+            coarse: 0.2,
+            growth: 1.1,
+            fine_end: 4.0,
+        };
+        let (q, f) = regrid_graded(&p, &phi, &g);
+        assert_eq!(q.len(), f.len());
+        assert_eq!((q[0], q[q.len() - 1]), (p[0], p[1000]));
+        // 200 fine, ln(10)/ln(1.1) = 24 in the transition (1.8 m), 4.2 m / 0.2 = 21.
+        assert!((q.len() as i64 - 1 - 245).abs() <= 3, "{}", q.len());
+        for (v, fv) in q.iter().zip(&f) {
+            assert!((v.y - y(v.x)).abs() < 1e-8, "{v:?}");
+            assert!((fv - ph(v.x)).abs() < 1e-8, "{v:?}");
+        }
+    }
 
     #[test]
     fn five_point_derivative_is_fourth_order() {

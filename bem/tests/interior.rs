@@ -32,6 +32,7 @@ fn flow(solved: bool, n: usize) -> (Flow, f64) {
     let sp = WallSpacing {
         vertical: ds,
         bottom: ds,
+        bottom_grading: None,
     };
     let b = build(&fs, 1.0, 3.0, Paddle::None, RigidMotion::fixed(), sp);
     let exact = BoundaryField {

@@ -294,6 +294,29 @@ pub struct BemParams {
     /// Peak damping rate of the beach over the wave's angular frequency, nu_max/omega.
     #[serde(default = "default_beach_strength")]
     pub beach_strength: Real,
+    /// Variable node spacing: the free-surface element length (m) on water the
+    /// waves have not reached yet; 0 (the default) for uniform spacing everywhere.
+    /// The fine spacing (lambda / nodes_per_wavelength) covers x < front_speed t +
+    /// front_margin lambda, then grows by `spacing_growth` per element up to this.
+    #[serde(default)]
+    pub coarse_spacing: Real,
+    /// Speed (m/s) of the end of the fine region; 0 (the default): the linear group
+    /// velocity of the characteristic wave.
+    #[serde(default)]
+    pub front_speed: Real,
+    /// How far (in wavelengths) the fine spacing reaches beyond front_speed t.
+    #[serde(default = "default_front_margin")]
+    pub front_margin: Real,
+    /// Ratio of neighbouring element lengths where the spacing grows (1 < r <= 1.5).
+    #[serde(default = "default_spacing_growth")]
+    pub spacing_growth: Real,
+}
+
+fn default_front_margin() -> Real {
+    3.0
+}
+fn default_spacing_growth() -> Real {
+    1.05
 }
 
 fn default_bottom_coarsening() -> Real {
@@ -313,6 +336,10 @@ impl Default for BemParams {
             bottom_coarsening: default_bottom_coarsening(),
             beach_length: 0.0,
             beach_strength: default_beach_strength(),
+            coarse_spacing: 0.0,
+            front_speed: 0.0,
+            front_margin: default_front_margin(),
+            spacing_growth: default_spacing_growth(),
         }
     }
 }
@@ -700,6 +727,34 @@ impl Case {
                     "bem.beach_strength",
                     b.beach_strength,
                     "must be zero or positive",
+                ));
+            }
+            if !b.coarse_spacing.is_finite() || b.coarse_spacing < 0.0 {
+                return Err(bad(
+                    "bem.coarse_spacing",
+                    b.coarse_spacing,
+                    "must be zero (uniform spacing) or a positive element length (m)",
+                ));
+            }
+            if !b.front_speed.is_finite() || b.front_speed < 0.0 {
+                return Err(bad(
+                    "bem.front_speed",
+                    b.front_speed,
+                    "must be zero (the linear group velocity) or a positive speed (m/s)",
+                ));
+            }
+            if !b.front_margin.is_finite() || b.front_margin < 0.0 {
+                return Err(bad(
+                    "bem.front_margin",
+                    b.front_margin,
+                    "must be zero or positive (wavelengths)",
+                ));
+            }
+            if !b.spacing_growth.is_finite() || b.spacing_growth <= 1.0 || b.spacing_growth > 1.5 {
+                return Err(bad(
+                    "bem.spacing_growth",
+                    b.spacing_growth,
+                    "must be above 1 and at most 1.5",
                 ));
             }
         }
