@@ -18,10 +18,11 @@
 //! * [`stepping`]: MEL free-surface conditions, RK4 (four assemblies per step),
 //!   the phi_t problem (paddle acceleration and rotation terms), Bernoulli
 //!   pressure, power of the paddle, energy and volume monitors, the damping beach.
-//! * [`surface`]: five-point derivatives, clamped-spline regridding, the
+//! * [`surface`]: five-point derivatives, clamped-spline regridding (uniform, or
+//!   graded for the variable spacing of `bem.coarse_spacing`), the
 //!   Longuet-Higgins & Cokelet smoothing, overturning detection.
 //! * [`interior`]: phi, velocity and pressure inside, with adaptive subdivision and
-//!   subtraction of the nearest node's linear field.
+//!   subtraction of the nearest node's second-order Taylor field.
 //! * [`solver`]: [`Simulation`] (set-up from a case, stepping) and the run loop
 //!   behind [`run_case`].
 //!
