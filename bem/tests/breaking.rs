@@ -93,7 +93,13 @@ x = 1.0
 /// Measured at 40 nodes per wavelength: "overturning at x/H = 1.872,
 /// t sqrt(g/H) = 10.127" (194 steps): a crest near the paddle, not the paper's
 /// 13 H. At 20 nodes per wavelength no crest overturns (the steepest chord stays
-/// under 35 degrees) and the run fails at the end wall at t = 22.4 s.
+/// under 35 degrees) and the run fails at the end wall at t = 22.4 s. At 60 nodes
+/// per wavelength (`cargo run --release -p bem --example dw04 -- 60`): overturning
+/// at x/H = 1.79, t = 3.17 s (40: 1.87, 3.23 s), so the near-paddle crest does not
+/// go away with resolution. Biesel gives H/S = 1.378 for this flap (kH = pi): the
+/// steady wave H/lambda = 0.138 is 98% of the Stokes limit 0.141, so a leading
+/// crest of the ramp transient overturning near the paddle is plausible for
+/// potential flow; why the paper's first crest reaches 13 H is open.
 /// `BEM_DW04_NPW` sets the resolution.
 #[test]
 fn dw04_stops_at_an_overturning_crest_with_intact_files() {
