@@ -747,24 +747,16 @@ pub fn closed_tank_ghosts(
         dx,
         layers,
     );
-    let right = g.add_body("end wall", BodyMotion::Fixed);
-    g.add_wall(
-        right,
-        Vec2::new(length, -depth),
-        Vec2::new(length, top),
-        Vec2::new(1.0, 0.0),
-        dx,
-        layers,
-    );
-    g.add_corner(
-        right,
-        Vec2::new(length, -depth),
-        Vec2::new(1.0, 0.0),
-        Vec2::new(0.0, -1.0),
-        dx,
-        layers,
-    );
+    add_end_wall(&mut g, length, depth, top, dx, layers);
     g
+}
+
+/// The end wall at x = L up to `top` and its bottom corner, one fixed body.
+fn add_end_wall(g: &mut GhostLayer, length: Real, depth: Real, top: Real, dx: Real, layers: usize) {
+    let right = g.add_body("end wall", BodyMotion::Fixed);
+    let (corner, out) = (Vec2::new(length, -depth), Vec2::new(1.0, 0.0));
+    g.add_wall(right, corner, Vec2::new(length, top), out, dx, layers);
+    g.add_corner(right, corner, out, Vec2::new(0.0, -1.0), dx, layers);
 }
 
 /// The ghosts of a tank with a wave maker at x = 0 and an end wall at x = L:
@@ -837,22 +829,6 @@ pub fn wavemaker_tank_ghosts(
             );
         }
     }
-    let right = g.add_body("end wall", BodyMotion::Fixed);
-    g.add_wall(
-        right,
-        Vec2::new(length, -depth),
-        Vec2::new(length, top),
-        Vec2::new(1.0, 0.0),
-        dx,
-        layers,
-    );
-    g.add_corner(
-        right,
-        Vec2::new(length, -depth),
-        Vec2::new(1.0, 0.0),
-        down,
-        dx,
-        layers,
-    );
+    add_end_wall(&mut g, length, depth, top, dx, layers);
     (g, paddle)
 }
