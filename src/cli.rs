@@ -31,7 +31,7 @@ pub enum SolverChoice {
 }
 
 impl SolverChoice {
-    fn name(self) -> &'static str {
+    pub fn name(self) -> &'static str {
         match self {
             Self::Sph => "sph",
             Self::Bem => "bem",
@@ -94,6 +94,30 @@ enum Command {
     },
     /// List the bundled cases.
     List,
+    /// Run the BEM and the SPH at each resolution and compare them (eps_R, eq. B.3;
+    /// eps_21, eps_32 and C, eq. B.2; Biesel; cost), as Markdown, CSV and figures in --out.
+    Compare {
+        /// Case file or bundled case name (it needs [sph] and [bem]).
+        case: String,
+        /// SPH resolutions H/dx, increasing, comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "20,40,80")]
+        resolutions: Vec<u32>,
+        /// BEM nodes per wavelength (default: the case's bem.nodes_per_wavelength).
+        #[arg(long)]
+        bem_resolution: Option<u32>,
+        /// End time (s) of every run, replacing the case's t_end and its snapshot.
+        #[arg(long)]
+        t_end: Option<f64>,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Override a case field of every run (repeatable).
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        set: Vec<String>,
+        /// Output directory (default compare/<case>); runs go to DIR/runs and are reused.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Validation reports: `standing-wave` (the paper's Figs. 2 and 3).
     Report {
         /// Which report.
@@ -108,9 +132,21 @@ enum Command {
         /// Largest H/dx of the resolution study (Fig. 3: 60, 120, 240, 480).
         #[arg(long, default_value_t = 240)]
         max_resolution: u32,
-        /// Simulated time in wave periods.
+        /// Simulated time in wave periods (standing-wave).
         #[arg(long, default_value_t = 10.0)]
         periods: f64,
+        /// Table: the SPH's H/dx as this fraction of the paper's.
+        #[arg(long, default_value_t = 0.25)]
+        scale: f64,
+        /// Table: the smallest H/dx used whatever the scale.
+        #[arg(long, default_value_t = 8)]
+        min_resolution: u32,
+        /// Table: BEM nodes per wavelength (default: each case's, the paper's 90).
+        #[arg(long)]
+        bem_resolution: Option<u32>,
+        /// Table: only these cases (comma separated, e.g. dw_01,iw_04).
+        #[arg(long, value_delimiter = ',')]
+        cases: Vec<String>,
     },
     /// Draw a run's probe records, energy history and last free surface into DIR/plots.
     Plot {
@@ -136,6 +172,8 @@ enum Command {
 pub enum ReportKind {
     /// E_kin(t) of the standing wave against Lighthill's eq. (9), the paper's Figs. 2 and 3.
     StandingWave,
+    /// The 26 regular-wave cases of Tables 1-4, SPH against BEM, at --scale times the paper's H/dx.
+    Table,
 }
 
 /// The folder of the bundled cases.
@@ -355,6 +393,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
             threads,
             max_resolution,
             periods,
+            scale,
+            min_resolution,
+            bem_resolution,
+            cases,
         } => {
             let (pool, n) = pool(threads)?;
             match which {
@@ -362,7 +404,87 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     let out = out.unwrap_or_else(|| PathBuf::from("reports/standing-wave"));
                     crate::report::standing_wave(&out, &pool, n, max_resolution, periods)?;
                 }
+                ReportKind::Table => {
+                    if !(scale.is_finite() && scale > 0.0) {
+                        return Ok(bad_input(format!(
+                            "--scale {scale}: must be a positive number"
+                        )));
+                    }
+                    let out = out.unwrap_or_else(|| PathBuf::from("reports/table"));
+                    crate::compare::report_table(
+                        scale,
+                        min_resolution.max(4),
+                        bem_resolution,
+                        &cases,
+                        &out,
+                        &pool,
+                        n,
+                    )?;
+                }
             }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Compare {
+            case,
+            resolutions,
+            bem_resolution,
+            t_end,
+            threads,
+            set,
+            out,
+        } => {
+            let path = resolve_case(&case);
+            // Validate everything before any run: each resolution's case must load.
+            if resolutions.is_empty() || resolutions.windows(2).any(|w| w[1] <= w[0]) {
+                return Ok(bad_input(format!(
+                    "--resolutions {resolutions:?}: give one or more H/dx, strictly increasing"
+                )));
+            }
+            for &r in &resolutions {
+                let mut s = set.clone();
+                s.push(format!("sph.resolution={r}"));
+                match Case::load(&path, &s).and_then(|c| with_t_end(c, t_end)) {
+                    Ok(c) if c.sph.is_none() || c.bem.is_none() || c.wavemaker.is_none() => {
+                        return Ok(bad_input(format!(
+                            "{}: nwt compare needs a wave maker, [sph] and [bem]",
+                            path.display()
+                        )))
+                    }
+                    Ok(_) => {}
+                    Err(e) => return Ok(bad_input(e)),
+                }
+            }
+            let name = path
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("case")
+                .to_owned();
+            let out = out.unwrap_or_else(|| PathBuf::from("compare").join(name));
+            let (pool, n) = pool(threads)?;
+            let opts = crate::compare::CompareOptions {
+                resolutions,
+                bem_resolution,
+                overrides: set,
+                t_end,
+            };
+            let cmp = crate::compare::compare_case(&path, &opts, &out, &pool, n)?;
+            for r in &cmp.sph {
+                println!(
+                    "{} SPH H/dx = {}: eps_R surface {:.4}, probes {}",
+                    cmp.case,
+                    r.resolution,
+                    r.eps_surface,
+                    r.eps_probes
+                        .iter()
+                        .map(|e| format!("{e:.4}"))
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                );
+            }
+            for c in &cmp.convergence {
+                println!("{} {}: C = {:.3}", cmp.case, c.signal, c.rate);
+            }
+            println!("report: {}", out.join("README.md").display());
             Ok(ExitCode::SUCCESS)
         }
         Command::Plot { dir } => {

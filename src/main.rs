@@ -1,6 +1,7 @@
 //! `nwt`, the numerical wave tank: command-line program.
 
 mod cli;
+mod compare;
 mod plot;
 mod report;
 

@@ -61,6 +61,21 @@ pub fn line_figure(
     Ok(())
 }
 
+/// A tick label with three significant digits (log axes otherwise print
+/// 0.30000000000000004).
+fn significant(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let d = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.d$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        s
+    }
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
@@ -109,6 +124,7 @@ where
                 .configure_mesh()
                 .x_desc(xlabel)
                 .y_desc(ylabel)
+                .y_label_formatter(&|v: &f64| significant(*v))
                 .label_style(("sans-serif", 15))
                 .draw()
                 .map_err(|e| err(&e))?;

@@ -594,6 +594,23 @@ fn columns_against_first(
         .collect()
 }
 
+/// A run's free-surface snapshots `surface/<t>.csv`, by time.
+pub fn snapshots(dir: &Path) -> Vec<(Real, std::path::PathBuf)> {
+    let mut snaps: Vec<(Real, std::path::PathBuf)> = std::fs::read_dir(dir.join("surface"))
+        .map(|rd| {
+            rd.filter_map(|e| e.ok())
+                .filter_map(|e| {
+                    let p = e.path();
+                    let t: Real = p.file_stem()?.to_str()?.parse().ok()?;
+                    Some((t, p))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    snaps.sort_by(|a, b| a.0.total_cmp(&b.0));
+    snaps
+}
+
 /// `nwt plot DIR`: the probe records, the energy history and the last free-surface
 /// snapshot of a run, as PNG and SVG in DIR/plots. Returns the files written.
 pub fn plot_run(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
@@ -635,19 +652,7 @@ pub fn plot_run(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
         false,
     )?;
     written.push(base.with_extension("png"));
-    let mut snaps: Vec<(Real, std::path::PathBuf)> = std::fs::read_dir(dir.join("surface"))
-        .map(|rd| {
-            rd.filter_map(|e| e.ok())
-                .filter_map(|e| {
-                    let p = e.path();
-                    let t: Real = p.file_stem()?.to_str()?.parse().ok()?;
-                    Some((t, p))
-                })
-                .collect()
-        })
-        .unwrap_or_default();
-    snaps.sort_by(|a, b| a.0.total_cmp(&b.0));
-    if let Some((t, p)) = snaps.last() {
+    if let Some((t, p)) = snapshots(dir).last() {
         let (_, c) = read_csv(p)?;
         let series = vec![Series {
             label: format!("t = {t} s"),

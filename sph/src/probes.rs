@@ -2,6 +2,11 @@
 //! x = x_p is the height where the kernel-interpolated fill fraction
 //! F(y) = sum_j W(|(x_p, y) - r_j|) V_j crosses 1/2, the first crossing met coming
 //! down from above the highest particle near the line, refined by bisection.
+//!
+//! Next to a wall half of the kernel's support lies outside the water and F
+//! under-fills (F is 1/2 inside still water at a vertical wall): the walls are
+//! given as mirror lines, and F at a point within a support of a wall adds the
+//! fluid seen from the point's mirror image, as the ghosts do for the solver.
 
 use tank::math::{Real, Vec2};
 
@@ -22,6 +27,21 @@ pub struct ProbeField<'a> {
     bin: Real,
     x0: Real,
     top: Vec<Real>,
+    mirrors: Vec<MirrorLine>,
+}
+
+/// A straight wall for the probes: the line through `point` with the unit normal
+/// `normal` (into the water), for query points with `y_min <= y <= y_max`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MirrorLine {
+    /// A point of the wall (m).
+    pub point: Vec2,
+    /// Unit normal into the water.
+    pub normal: Vec2,
+    /// Lowest height (m) of the points it mirrors.
+    pub y_min: Real,
+    /// Highest height (m) of the points it mirrors.
+    pub y_max: Real,
 }
 
 impl<'a> ProbeField<'a> {
@@ -53,7 +73,14 @@ impl<'a> ProbeField<'a> {
             bin,
             x0,
             top,
+            mirrors: Vec::new(),
         }
+    }
+
+    /// The walls beside the water, mirrored into the fill fraction near them.
+    pub fn with_walls(mut self, walls: Vec<MirrorLine>) -> Self {
+        self.mirrors = walls;
+        self
     }
 
     /// The fill fraction F at a point.
@@ -62,6 +89,16 @@ impl<'a> ProbeField<'a> {
         self.grid.for_each_near(p, |j| {
             s += self.kernel.w((p - self.r[j]).norm_squared()) * self.vol[j]
         });
+        for m in &self.mirrors {
+            let d = (p - m.point).dot(&m.normal);
+            if p.y < m.y_min || p.y > m.y_max || d < 0.0 || d >= self.kernel.support {
+                continue;
+            }
+            let q = p - 2.0 * d * m.normal;
+            self.grid.for_each_near(q, |j| {
+                s += self.kernel.w((q - self.r[j]).norm_squared()) * self.vol[j]
+            });
+        }
         s
     }
 
@@ -140,5 +177,47 @@ mod tests {
         let eta = p.elevation(1.5).expect("water");
         assert!((eta - 2.0 * dx).abs() < 0.02 * dx, "eta = {eta}");
         assert!(p.elevation(5.0).is_none());
+    }
+
+    #[test]
+    fn wall_mirror_restores_the_level_at_a_wall() {
+        // Still water of 50 rows in [0, 1] between walls at x = 0 and x = 1: without
+        // the walls the level reads low within a support of them; with the two
+        // mirror lines it reads the level everywhere.
+        let dx = 0.02;
+        let k = Kernel::new(KernelKind::Gaussian, 4.0 / 3.0 * dx);
+        let mut r = Vec::new();
+        for i in 0..50 {
+            for j in 0..50 {
+                r.push(Vec2::new(
+                    (i as Real + 0.5) * dx,
+                    -1.0 + (j as Real + 0.5) * dx,
+                ));
+            }
+        }
+        let rho = vec![1000.0; r.len()];
+        let m = vec![1000.0 * dx * dx; r.len()];
+        let bare = ProbeField::new(&r, &rho, &m, k, dx);
+        let low = bare.elevation(0.5 * dx).expect("water");
+        assert!(low < -0.3 * dx, "without the wall eta = {low}");
+        let walls = vec![
+            MirrorLine {
+                point: Vec2::new(0.0, 0.0),
+                normal: Vec2::new(1.0, 0.0),
+                y_min: -1.0,
+                y_max: 1.0,
+            },
+            MirrorLine {
+                point: Vec2::new(1.0, 0.0),
+                normal: Vec2::new(-1.0, 0.0),
+                y_min: -1.0,
+                y_max: 1.0,
+            },
+        ];
+        let p = ProbeField::new(&r, &rho, &m, k, dx).with_walls(walls);
+        for x in [0.5 * dx, 0.25, 0.5, 1.0 - 0.5 * dx] {
+            let eta = p.elevation(x).expect("water");
+            assert!(eta.abs() < 0.02 * dx, "x = {x}: eta = {eta}");
+        }
     }
 }

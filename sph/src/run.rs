@@ -85,7 +85,7 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
             next_output += interval;
         }
         while next_snapshot < snapshots.len() && t >= snapshots[next_snapshot] - 0.5 * solver.dt {
-            write_snapshot(&solver, out_dir, t)?;
+            write_snapshot(&solver, out_dir, snapshots[next_snapshot], t)?;
             next_snapshot += 1;
         }
         if t >= t_end - eps_t {
@@ -177,7 +177,8 @@ fn write_outputs(
     energy: &mut SeriesWriter,
 ) -> std::io::Result<()> {
     if !case.output.probes.is_empty() {
-        let field = ProbeField::new(&s.state.r, &s.state.rho, &s.eval.mass, s.eval.kernel, s.dx);
+        let field = ProbeField::new(&s.state.r, &s.state.rho, &s.eval.mass, s.eval.kernel, s.dx)
+            .with_walls(s.probe_walls());
         let mut row = vec![s.t];
         row.extend(
             case.output
@@ -228,14 +229,19 @@ fn write_vtk(s: &mut Solver, dir: &Path, entries: &mut Vec<(Real, String)>) -> s
     write_collection(&dir.join("particles.pvd"), entries)
 }
 
-fn write_snapshot(s: &Solver, dir: &Path, t: Real) -> std::io::Result<()> {
-    let field = ProbeField::new(&s.state.r, &s.state.rho, &s.eval.mass, s.eval.kernel, s.dx);
+/// Writes the snapshot requested at `requested` (the file's name, as the BEM's)
+/// taken at the nearest step `t` (within half a step; said in the header).
+fn write_snapshot(s: &Solver, dir: &Path, requested: Real, t: Real) -> std::io::Result<()> {
+    let field = ProbeField::new(&s.state.r, &s.state.rho, &s.eval.mass, s.eval.kernel, s.dx)
+        .with_walls(s.probe_walls());
     let n = (s.length / s.dx).round() as usize;
     let xs: Vec<Real> = (0..n).map(|i| (i as Real + 0.5) * s.dx).collect();
     let eta: Vec<Real> = xs
         .iter()
         .map(|&x| field.elevation(x).unwrap_or(Real::NAN))
         .collect();
-    write_surface(dir, t, &xs, &eta, "")?;
+    let note =
+        format!("delta-SPH free surface (kernel probes) at t = {t:.6} s (requested {requested} s)");
+    write_surface(dir, requested, &xs, &eta, &note)?;
     Ok(())
 }

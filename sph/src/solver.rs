@@ -694,6 +694,44 @@ fn unplace(m: &RigidMotion, r: Vec2) -> Vec2 {
     m.pivot_rest + Vec2::new(c * d.x + s * d.y, -s * d.x + c * d.y)
 }
 
+impl Solver {
+    /// The tank's walls as mirror lines for the wave probes: the end wall x = L,
+    /// and at the left the paddle's face as it is now (above the hinge; the fixed
+    /// wall x = 0 below it) or the wall x = 0 of a closed tank.
+    pub fn probe_walls(&self) -> Vec<crate::probes::MirrorLine> {
+        use crate::probes::MirrorLine;
+        let (lo, hi) = (-self.depth - 1.0, self.freeboard + self.depth);
+        let mut walls = vec![MirrorLine {
+            point: Vec2::new(self.length, 0.0),
+            normal: Vec2::new(-1.0, 0.0),
+            y_min: lo,
+            y_max: hi,
+        }];
+        let left = |y_min, y_max| MirrorLine {
+            point: Vec2::new(0.0, 0.0),
+            normal: Vec2::new(1.0, 0.0),
+            y_min,
+            y_max,
+        };
+        match self.paddle {
+            None => walls.push(left(lo, hi)),
+            Some(p) => {
+                let m = self.eval.ghosts.motion[p.body as usize];
+                walls.push(MirrorLine {
+                    point: m.place(Vec2::new(0.0, p.hinge_y)),
+                    normal: m.rotate(Vec2::new(1.0, 0.0)),
+                    y_min: p.hinge_y,
+                    y_max: hi,
+                });
+                if p.hinge_y > -self.depth + 1e-12 {
+                    walls.push(left(lo, p.hinge_y));
+                }
+            }
+        }
+        walls
+    }
+}
+
 /// How far `r` lies behind the paddle's face (m; -x in the paddle's rest frame, so
 /// negative in front of it), or behind the fixed wall x = 0 below a flap's hinge.
 pub fn depth_behind_paddle(p: &Paddle, m: &RigidMotion, r: Vec2) -> Real {

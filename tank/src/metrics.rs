@@ -92,6 +92,47 @@ pub fn relative_error(f: &Signal, reference: &Signal, range: Option<(Real, Real)
     num / den
 }
 
+/// The mean zero-up-crossing wave height of a record over [t0, t1]: for each
+/// pair of successive upward zero crossings (of eta minus its window mean) inside
+/// the window, the crest-to-trough height between them; returns the mean height (m)
+/// and the number of waves, or None with fewer than one whole wave.
+pub fn mean_wave_height(record: &Signal, t0: Real, t1: Real) -> Option<(Real, usize)> {
+    let idx: Vec<usize> = (0..record.s.len())
+        .filter(|&i| record.s[i] >= t0 && record.s[i] <= t1)
+        .collect();
+    if idx.len() < 4 {
+        return None;
+    }
+    let mean = idx.iter().map(|&i| record.f[i]).sum::<Real>() / idx.len() as Real;
+    let ups: Vec<usize> = idx
+        .windows(2)
+        .filter(|w| record.f[w[0]] - mean < 0.0 && record.f[w[1]] - mean >= 0.0)
+        .map(|w| w[1])
+        .collect();
+    let heights: Vec<Real> = ups
+        .windows(2)
+        .map(|w| {
+            let seg = &record.f[w[0]..w[1]];
+            let hi = seg.iter().copied().fold(Real::NEG_INFINITY, Real::max);
+            let lo = seg.iter().copied().fold(Real::INFINITY, Real::min);
+            hi - lo
+        })
+        .collect();
+    if heights.is_empty() {
+        return None;
+    }
+    Some((
+        heights.iter().sum::<Real>() / heights.len() as Real,
+        heights.len(),
+    ))
+}
+
+/// The convergence rate of three resolutions r1 < r2 < r3 in a geometric
+/// sequence: log(eps_21/eps_32)/log(r3/r2); eq. (B.2) when the ratio is 2.
+pub fn convergence_rate_ratio(eps_21: Real, eps_32: Real, ratio: Real) -> Real {
+    (eps_21 / eps_32).ln() / ratio.ln()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -123,7 +164,23 @@ mod tests {
     }
 
     #[test]
+    fn wave_height_of_a_sine_record() {
+        // eta = 0.3 sin(2 pi t / 0.7) + 0.05 sampled at 200 points per period:
+        // height 0.6 (to the sampling error 1 - cos(pi/200) ~ 1e-4), about 10 waves in [0.3, 8].
+        let s: Vec<Real> = (0..3000).map(|i| i as Real * 0.0035).collect();
+        let f = s
+            .iter()
+            .map(|&t| 0.3 * (2.0 * crate::math::PI * t / 0.7).sin() + 0.05)
+            .collect();
+        let (h, n) = mean_wave_height(&Signal::new(s, f), 0.3, 8.0).expect("waves");
+        assert_relative_eq!(h, 0.6, epsilon = 1e-3);
+        assert!((9..=11).contains(&n), "{n} waves");
+        assert!(mean_wave_height(&sine(101, 1.0, 0.0), 0.0, 0.02).is_none());
+    }
+
+    #[test]
     fn rate_of_second_order_sequence_is_two() {
+        assert_relative_eq!(convergence_rate_ratio(0.9, 0.1, 3.0), 2.0, epsilon = 1e-12);
         assert_relative_eq!(convergence_rate(0.4, 0.1), 2.0, epsilon = 1e-12);
         assert!(convergence_rate(0.1, 0.2) < 0.0);
     }
