@@ -699,16 +699,53 @@ pub fn calibrate(pool: &rayon::ThreadPool, threads: usize) -> Result<tank::advic
     let mut c = tank::advice::Costs::unknown();
     c.us_per_particle_step = us;
     c.bytes_per_particle = bytes;
-    c.us_per_bem_step_per_node2 = -1.0;
-    c.us_per_bem_step_per_node3 = -1.0;
-    c.bytes_per_bem_node2 = -1.0;
+    let samples = pool.install(|| -> Result<Vec<(Real, Real)>> {
+        [300.0, 600.0, 1000.0]
+            .iter()
+            .map(|&n| measure_bem(n))
+            .collect()
+    })?;
+    let (a, b) = tank::advice::Costs::fit_bem_step(&samples)
+        .context("fitting the BEM step cost a n^2 + b n^3 to the measured steps")?;
+    c.us_per_bem_step_per_node2 = a;
+    c.us_per_bem_step_per_node3 = b;
+    // The dense matrix (8 n^2 bytes) and its LU factors (another 8 n^2).
+    c.bytes_per_bem_node2 = 16.0;
     c.threads = threads;
+    for (n, us) in &samples {
+        eprintln!("  BEM step with {n:.0} nodes: {:.4} s", us * 1e-6);
+    }
     let path = calibration_path();
     if let Some(d) = path.parent() {
         std::fs::create_dir_all(d)?;
     }
     write_atomic(&path, serde_json::to_string_pretty(&c)?.as_bytes())?;
     Ok(c)
+}
+
+/// (boundary nodes, microseconds per RK4 step, all stages) of a piston tank of
+/// 10 H with a wave of 2 H and about `nodes` boundary nodes; the mean of a few
+/// steps after one warm-up step.
+fn measure_bem(nodes: Real) -> Result<(Real, Real)> {
+    let npw = nodes / 2.25 / 5.0;
+    let text = format!(
+        "[tank]\ndepth = 1.0\nlength = 10.0\n[wavemaker.piston]\nstroke = 0.05\nwavelength = 2.0\nramp = 2.0\n[bem]\nnodes_per_wavelength = {npw}\n[output]\nt_end = 10.0\ninterval = 1.0\n"
+    );
+    let case = Case::parse(&text, "calibration", &[])?;
+    let mut sim = bem::Simulation::new(&case, None)?;
+    let n = sim.model_nodes() as Real;
+    let step = |sim: &mut bem::Simulation| -> Result<()> {
+        let flow = sim.flow()?;
+        sim.step_from(&flow)?;
+        Ok(())
+    };
+    step(&mut sim)?;
+    let steps = if n > 800.0 { 2 } else { 4 };
+    let t0 = Instant::now();
+    for _ in 0..steps {
+        step(&mut sim)?;
+    }
+    Ok((n, 1e6 * t0.elapsed().as_secs_f64() / steps as Real))
 }
 
 /// (us per particle per RK4 step, bytes per particle) of a still-water tank.

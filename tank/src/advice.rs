@@ -687,6 +687,18 @@ fn bem_params(case: &Case) -> Option<(BemParams, bool)> {
     }
 }
 
+/// Elements over a length `l` graded as the BEM's mesh (bem::mesh::Grading): the
+/// element length at x is fine + (growth - 1)(x - fine_end) beyond `fine_end`, at
+/// most `coarse` (bem.coarse_spacing and spacing_growth).
+fn graded_count(l: Real, fine: Real, coarse: Real, growth: Real, fine_end: Real) -> u64 {
+    let (mut x, mut n) = (0.0, 0);
+    while x < l && n < 10_000_000 {
+        x += (fine + (growth - 1.0) * (x - fine_end).max(0.0)).min(coarse.max(fine));
+        n += 1;
+    }
+    n
+}
+
 fn bem_quantities(case: &Case, wave: Option<&WaveQuantities>) -> Option<BemQuantities> {
     let (params, defaults_assumed) = bem_params(case)?;
     let (h, l) = (case.depth(), case.tank.length);
@@ -694,8 +706,34 @@ fn bem_quantities(case: &Case, wave: Option<&WaveQuantities>) -> Option<BemQuant
     // Without a wave there is no wavelength: take the depth as the length scale.
     let spacing = wave.map_or(h, |w| w.wavelength) / npw;
     let wall_spacing = spacing.min(h / BEM_MIN_ELEMENTS_PER_DEPTH);
-    let along = count(l / spacing) + 1;
+    // Graded spacing (bem.coarse_spacing > the fine spacing): fine up to the end of
+    // the fine region at t_end (the largest mesh of the run), growing beyond.
+    let bottom_fine = spacing * params.bottom_coarsening.max(1.0);
+    // The end wall takes the local bottom spacing when that is longer, capped at
+    // a tenth of the depth (bem::mesh::WallSpacing).
+    let mut end_wall_spacing = wall_spacing;
+    let (along, bottom) = match wave {
+        Some(w) if params.coarse_spacing > spacing => {
+            let speed = if params.front_speed > 0.0 {
+                params.front_speed
+            } else {
+                w.group_velocity
+            };
+            let fine_end = speed * case.output.t_end + params.front_margin * w.wavelength;
+            let g = params.spacing_growth;
+            let coarse = params.coarse_spacing;
+            let bottom_at_end =
+                (bottom_fine + (g - 1.0) * (l - fine_end).max(0.0)).min(coarse.max(bottom_fine));
+            end_wall_spacing = wall_spacing.max(bottom_at_end.min(0.1 * h));
+            (
+                graded_count(l, spacing, coarse, g, fine_end) + 1,
+                graded_count(l, bottom_fine, coarse.max(bottom_fine), g, fine_end) + 1,
+            )
+        }
+        _ => (count(l / spacing) + 1, count(l / bottom_fine) + 1),
+    };
     let vertical = count(h / wall_spacing) + 1;
+    let end_wall = count(h / end_wall_spacing) + 1;
     let dt = wave.map(|w| w.period / params.steps_per_period);
     Some(BemQuantities {
         nodes_per_wavelength: npw,
@@ -703,7 +741,7 @@ fn bem_quantities(case: &Case, wave: Option<&WaveQuantities>) -> Option<BemQuant
         spacing,
         wall_spacing,
         free_surface_nodes: along,
-        nodes: 2 * along + 2 * vertical,
+        nodes: along + bottom + vertical + end_wall,
         dt,
         steps: dt.map(|dt| count(case.output.t_end / dt)),
     })

@@ -1,0 +1,37 @@
+//! The adviser's BEM node count (`nwt check`, tank::advice) against the mesh the
+//! BEM actually builds, uniform and graded, so that the wall-time and memory
+//! estimates rest on the right n.
+
+fn case(bem: &str) -> tank::Case {
+    // DW_07's flap (lambda/H = 1, hinge at 0.5 H) in the paper's 23.9 H tank; a
+    // t_end of 1 ms so that the adviser's count (at t_end) is the initial mesh.
+    let text = format!(
+        "[tank]\ndepth = 1.0\nlength = 23.9\n[wavemaker.flap]\nstroke = 0.01\nhinge_height = 0.5\nwavelength = 1.0\nramp = 0.958\n[bem]\n{bem}\n[output]\nt_end = 0.001\ninterval = 0.001\n"
+    );
+    tank::Case::parse(&text, "advice-nodes", &[]).expect("case")
+}
+
+fn compare(bem: &str, tolerance: f64) {
+    let c = case(bem);
+    let advice = tank::advice::advise(&c, tank::advice::Solver::Bem, None);
+    let estimated = advice.bem.as_ref().expect("bem quantities").nodes as f64;
+    let built = bem::Simulation::new(&c, None).expect("mesh").model_nodes() as f64;
+    eprintln!("[bem] {bem:?}: adviser {estimated}, mesh {built}");
+    assert!(
+        (estimated - built).abs() <= tolerance * built,
+        "{bem}: the adviser counts {estimated} nodes, the BEM builds {built}"
+    );
+}
+
+#[test]
+fn adviser_counts_the_uniform_mesh() {
+    compare("nodes_per_wavelength = 30", 0.03);
+}
+
+#[test]
+fn adviser_counts_the_graded_mesh_with_a_coarse_bottom() {
+    compare(
+        "nodes_per_wavelength = 30\nbottom_coarsening = 4.0\ncoarse_spacing = 0.25",
+        0.05,
+    );
+}
