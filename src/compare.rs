@@ -419,6 +419,20 @@ fn convergence_table(sph: &[SphRun], snapshot_time: Option<Real>) -> Vec<Converg
     rows
 }
 
+#[cfg(test)]
+mod tests {
+    use super::table_resolution;
+
+    #[test]
+    fn table_resolution_fills_the_tank() {
+        // 23.9 H: 13 does not fill it (310.7 spacings), 10 does and is the nearest.
+        assert_eq!(table_resolution(13.0, 4, 23.9), 10);
+        assert_eq!(table_resolution(16.0, 4, 23.9), 20);
+        assert_eq!(table_resolution(3.0, 4, 250.0), 4);
+        assert_eq!(table_resolution(6.0, 4, 73.6), 5);
+    }
+}
+
 fn fmt(v: Real, digits: usize) -> String {
     if v.is_finite() {
         format!("{v:.digits$}")
@@ -846,7 +860,7 @@ pub fn report_table(
     for f in &files {
         let case = Case::load(f, &[])?;
         let paper = case.sph.as_ref().map_or(0.0, |s| s.resolution).round() as u32;
-        let r = ((scale * paper as Real).round() as u32).max(min_resolution);
+        let r = table_resolution(scale * paper as Real, min_resolution, case.tank.length / case.depth());
         let opts = CompareOptions {
             resolutions: vec![r],
             bem_resolution,
@@ -870,6 +884,20 @@ pub fn report_table(
         )?;
     }
     Ok(())
+}
+
+/// The H/dx nearest to `target` (at least `min`) whose lattice fills the tank:
+/// L/dx a whole number, as the SPH requires (23.9 H tanks take multiples of 10).
+fn table_resolution(target: Real, min: u32, length_over_depth: Real) -> u32 {
+    let fits = |r: u32| {
+        let n = length_over_depth * r as Real;
+        (n - n.round()).abs() < 1e-6
+    };
+    let t = target.round().max(min as Real) as u32;
+    (0..1000)
+        .flat_map(|d| [t + d, t.saturating_sub(d)])
+        .find(|&r| r >= min && fits(r))
+        .unwrap_or(t)
 }
 
 fn write_table(
