@@ -860,7 +860,11 @@ pub fn report_table(
     for f in &files {
         let case = Case::load(f, &[])?;
         let paper = case.sph.as_ref().map_or(0.0, |s| s.resolution).round() as u32;
-        let r = table_resolution(scale * paper as Real, min_resolution, case.tank.length / case.depth());
+        let r = table_resolution(
+            scale * paper as Real,
+            min_resolution,
+            case.tank.length / case.depth(),
+        );
         let opts = CompareOptions {
             resolutions: vec![r],
             bem_resolution,
