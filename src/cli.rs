@@ -148,6 +148,36 @@ enum Command {
         #[arg(long, value_delimiter = ',')]
         cases: Vec<String>,
     },
+    /// Run the cross product of parameter values, one folder per run, and a summary
+    /// CSV (DIR/sweep.csv). Runs are sequential, each with all --threads.
+    Sweep {
+        /// Case file or bundled case name.
+        case: String,
+        /// Solver of every run.
+        #[arg(long, value_enum, default_value = "sph")]
+        solver: SolverChoice,
+        /// KEY.PATH=V1,V2,... : one axis of the sweep (one value: the same for every run). Repeatable.
+        #[arg(long = "set", value_name = "KEY.PATH=V1,V2,...")]
+        set: Vec<String>,
+        /// Resolutions (H/dx for the SPH, nodes per wavelength for the BEM), comma separated: an axis.
+        #[arg(long)]
+        resolution: Option<String>,
+        /// End time (s) of every run.
+        #[arg(long)]
+        t_end: Option<f64>,
+        /// Threads of each run (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Run only shard I of N (0 <= I < N): the runs whose index is I modulo N.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+        /// Write DIR/sweep.csv from the runs present, running nothing (after all shards).
+        #[arg(long)]
+        collect: bool,
+        /// Output directory (one subfolder per run).
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Draw a run's probe records, energy history and last free surface into DIR/plots.
     Plot {
         /// The run's output directory.
@@ -485,6 +515,77 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 println!("{} {}: C = {:.3}", cmp.case, c.signal, c.rate);
             }
             println!("report: {}", out.join("README.md").display());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Sweep {
+            case,
+            solver,
+            set,
+            resolution,
+            t_end,
+            threads,
+            shard,
+            collect,
+            out,
+        } => {
+            let mut axes = Vec::new();
+            let mut fixed = Vec::new();
+            for s in &set {
+                match crate::sweep::parse_axis(s) {
+                    Ok(a) if a.values.len() > 1 => axes.push(a),
+                    Ok(_) => fixed.push(s.clone()),
+                    Err(e) => return Ok(bad_input(e)),
+                }
+            }
+            if let Some(r) = &resolution {
+                match crate::sweep::parse_axis(&format!("resolution={r}")) {
+                    Ok(a) => axes.push(a),
+                    Err(e) => {
+                        return Ok(bad_input(e.replace("--set resolution=", "--resolution ")))
+                    }
+                }
+            }
+            let shard = match shard.as_deref().map(crate::sweep::parse_shard) {
+                None => (0, 1),
+                Some(Ok(s)) => s,
+                Some(Err(e)) => return Ok(bad_input(e)),
+            };
+            if out.exists() && !out.is_dir() {
+                return Ok(bad_input(format!(
+                    "--out {}: is a file, not a directory",
+                    out.display()
+                )));
+            }
+            if collect {
+                let p = crate::sweep::collect(&out, &axes)?;
+                println!("{}", p.display());
+                return Ok(ExitCode::SUCCESS);
+            }
+            let plan = crate::sweep::SweepPlan {
+                case: resolve_case(&case),
+                solver,
+                axes,
+                fixed,
+                t_end,
+            };
+            // Every run's case is validated before the first starts.
+            let runs = match plan.runs() {
+                Ok(r) => r,
+                Err(e) => return Ok(bad_input(e)),
+            };
+            if solver == SolverChoice::Sph && runs.iter().any(|r| r.2.sph.is_none()) {
+                return Ok(bad_input("--solver sph: the case has no [sph] section"));
+            }
+            let (pool, n) = pool(threads)?;
+            eprintln!(
+                "sweep of {} runs, shard {}/{}: {} runs here",
+                runs.len(),
+                shard.0,
+                shard.1,
+                (0..runs.len()).filter(|i| i % shard.1 == shard.0).count()
+            );
+            crate::sweep::run_sweep(&plan, shard, &out, &pool, n)?;
+            println!("{}", out.join("sweep.csv").display());
             Ok(ExitCode::SUCCESS)
         }
         Command::Plot { dir } => {

@@ -4,6 +4,7 @@ mod cli;
 mod compare;
 mod plot;
 mod report;
+mod sweep;
 
 fn main() -> std::process::ExitCode {
     cli::main()
