@@ -419,20 +419,6 @@ fn convergence_table(sph: &[SphRun], snapshot_time: Option<Real>) -> Vec<Converg
     rows
 }
 
-#[cfg(test)]
-mod tests {
-    use super::table_resolution;
-
-    #[test]
-    fn table_resolution_fills_the_tank() {
-        // 23.9 H: 13 does not fill it (310.7 spacings), 10 does and is the nearest.
-        assert_eq!(table_resolution(13.0, 4, 23.9), 10);
-        assert_eq!(table_resolution(16.0, 4, 23.9), 20);
-        assert_eq!(table_resolution(3.0, 4, 250.0), 4);
-        assert_eq!(table_resolution(6.0, 4, 73.6), 5);
-    }
-}
-
 fn fmt(v: Real, digits: usize) -> String {
     if v.is_finite() {
         format!("{v:.digits$}")
@@ -1001,4 +987,18 @@ fn write_table(
     write_atomic(&out.join("table.csv"), csv.as_bytes())?;
     write_atomic(&out.join("README.md"), md.as_bytes())?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::table_resolution;
+
+    #[test]
+    fn table_resolution_fills_the_tank() {
+        // 23.9 H: 13 does not fill it (310.7 spacings), 10 does and is the nearest.
+        assert_eq!(table_resolution(13.0, 4, 23.9), 10);
+        assert_eq!(table_resolution(16.0, 4, 23.9), 20);
+        assert_eq!(table_resolution(3.0, 4, 250.0), 4);
+        assert_eq!(table_resolution(6.0, 4, 73.6), 5);
+    }
 }

@@ -119,6 +119,9 @@ fn overrides(fixed: &[String], params: &[(String, String)], solver: SolverChoice
     set
 }
 
+/// One run of a sweep: its folder name, its parameters, its case.
+pub type PlannedRun = (String, Vec<(String, String)>, Case);
+
 /// What a sweep runs.
 pub struct SweepPlan {
     /// The case file.
@@ -135,7 +138,7 @@ pub struct SweepPlan {
 
 impl SweepPlan {
     /// Every run's (folder name, overrides), each case validated before any run.
-    pub fn runs(&self) -> Result<Vec<(String, Vec<(String, String)>, Case)>, String> {
+    pub fn runs(&self) -> Result<Vec<PlannedRun>, String> {
         let mut out = Vec::new();
         for (i, params) in cross_product(&self.axes).into_iter().enumerate() {
             let set = overrides(&self.fixed, &params, self.solver);
