@@ -151,6 +151,24 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         solver.eval.list_builds.into(),
     );
     put(&mut extra, "probe_method", PROBE_METHOD.into());
+    if solver.paddle.is_some() {
+        // The paddle's contact correction (sph::solver::ContactCorrection).
+        put(
+            &mut extra,
+            "paddle_contact_corrections",
+            solver.contact.count.into(),
+        );
+        put(
+            &mut extra,
+            "paddle_contact_deepest_dx",
+            (solver.contact.deepest / solver.dx).into(),
+        );
+        put(
+            &mut extra,
+            "paddle_contact_limit_dx",
+            (solver.contact.limit / solver.dx).into(),
+        );
+    }
     put(&mut extra, "t_nd", (solver.t / case.time_scale()).into());
     let summary = Summary {
         case: case.name.clone(),

@@ -391,6 +391,31 @@ pub struct Solver {
     kbuf: Vec<Rates>,
     /// Reorder the particles by cell every this many steps.
     pub sort_every: u64,
+    /// The paddle's contact correction: see [`Solver::correct_paddle_contact`].
+    pub contact: ContactCorrection,
+}
+
+/// The paddle's contact correction and what it did.
+///
+/// The ghosts of a moving paddle hold the water back through the pressure of
+/// eq. (7), but at the contact line (a free-surface particle touching the paddle,
+/// where the kernel is half empty and the pressure is about zero) a particle can
+/// slip a fraction of dx behind the face as the paddle turns round (DW_04's flap
+/// at S/H = 0.2: 0.23 dx at H/dx = 20). After each step a particle found behind the
+/// face by less than `limit` is put back on the face (in the paddle's frame, at
+/// `offset` in front of it) with its normal velocity relative to the paddle made
+/// non-negative (an inelastic contact); deeper ones are left for the guard, which
+/// stops the run. Every correction is counted and reported in summary.json.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactCorrection {
+    /// Largest depth behind the face that is corrected (m); 0 disables it.
+    pub limit: Real,
+    /// Where a corrected particle is put, in front of the face (m).
+    pub offset: Real,
+    /// Corrections made (particle-steps).
+    pub count: u64,
+    /// Deepest position behind the face met before a correction (m).
+    pub deepest: Real,
 }
 
 impl Solver {
@@ -486,6 +511,12 @@ impl Solver {
             kbuf: vec![Rates::default(); n],
             state,
             sort_every: 20,
+            contact: ContactCorrection {
+                limit: 0.5 * dx,
+                offset: 0.01 * dx,
+                count: 0,
+                deepest: 0.0,
+            },
         };
         // Departure from DESIGN section 4 (m = rho0 dx^2 for all): with the hydrostatic
         // initial density, a common mass would give V = m/rho < dx^2 at depth and an
@@ -556,6 +587,52 @@ impl Solver {
         self.acc = acc;
         self.t = t + dt;
         self.steps += 1;
+        self.correct_paddle_contact();
+    }
+
+    /// The contact correction of [`ContactCorrection`] at the paddle's position
+    /// of the last stage (t + dt): each particle changes only itself.
+    pub fn correct_paddle_contact(&mut self) {
+        let (Some(p), limit) = (self.paddle, self.contact.limit) else {
+            return;
+        };
+        if limit <= 0.0 {
+            return;
+        }
+        let m = self.eval.ghosts.motion[p.body as usize];
+        let offset = self.contact.offset;
+        let (count, deepest) = self
+            .state
+            .r
+            .par_iter_mut()
+            .zip(self.state.u.par_iter_mut())
+            .map(|(r, u)| {
+                let d = depth_behind_paddle(&p, &m, *r);
+                if d <= 0.0 {
+                    return (0u64, d);
+                }
+                if d > limit {
+                    return (0, d);
+                }
+                if r.y < p.hinge_y {
+                    // The fixed wall x = 0 below a raised hinge.
+                    r.x = offset;
+                    u.x = u.x.max(0.0);
+                } else {
+                    let rest = unplace(&m, *r);
+                    *r = m.place(Vec2::new(offset, rest.y));
+                    let n = m.rotate(Vec2::new(1.0, 0.0));
+                    let un = (*u - m.point_velocity(*r)).dot(&n);
+                    if un < 0.0 {
+                        *u -= un * n;
+                    }
+                }
+                (1, d)
+            })
+            .reduce(|| (0, Real::NEG_INFINITY), |a, b| (a.0 + b.0, a.1.max(b.1)));
+        // Integer count and a max: the same for any number of threads.
+        self.contact.count += count;
+        self.contact.deepest = self.contact.deepest.max(deepest);
     }
 
     /// Checks the guards; the first particle that fails (lowest id) is reported.

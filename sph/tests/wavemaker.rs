@@ -152,8 +152,16 @@ fn piston_at_sw03_stroke_never_leaks() {
     // The piston did reach its full excursion S/2 (within 2%).
     assert!(most > 0.98 * 0.65, "largest excursion {most:.3} m");
     eprintln!(
-        "SW_03 piston: {} steps, largest excursion {most:.3} H",
-        s.steps
+        "SW_03 piston: {} steps, largest excursion {most:.3} H, contact corrections {}",
+        s.steps, s.contact.count
+    );
+    // The guard runs after the paddle's contact correction: the piston must not
+    // have needed it (a slip it corrected would be a leak the guard cannot see).
+    assert_eq!(
+        s.contact.count,
+        0,
+        "deepest slip {:.3} dx",
+        s.contact.deepest / s.dx
     );
 }
 
@@ -183,19 +191,24 @@ fn dw04_deepest() -> (Real, (Real, Real, Real)) {
             at = (s.t, s.state.r[i].x, s.state.r[i].y);
         }
     });
+    // The contact correction puts shallow slips back on the face after each step;
+    // the depth it met is what the ghosts let through.
     eprintln!(
-        "DW_04 flap: {} steps, deepest behind the face {:.3} dx at (t, x, y) = {at:?}",
+        "DW_04 flap: {} steps, deepest behind the face after the steps {:.3} dx at (t, x, y) = {at:?}; \
+         the contact correction moved {} particle-steps, the deepest {:.3} dx",
         s.steps,
-        deepest / s.dx
+        deepest / s.dx,
+        s.contact.count,
+        s.contact.deepest / s.dx
     );
-    (deepest / s.dx, at)
+    (deepest.max(s.contact.deepest) / s.dx, at)
 }
 
 /// DW_04 with the target of the issue: no particle ever behind the flap's face.
 #[test]
-#[ignore = "measured: at H/dx = 20 one contact-line particle (y = 0.09 H, above the still \
-            water level) lies 0.23 dx behind the face at the end of the forward stroke, \
-            t sqrt(g/H) = 11.4"]
+#[ignore = "measured at H/dx = 20: 4 particle-steps slip behind the face (deepest 0.003 dx) and \
+            the contact correction puts them back; without the correction one contact-line particle \
+            (y = 0.09 H) reached 0.23 dx behind the face at t sqrt(g/H) = 11.4"]
 fn flap_at_dw04_stroke_never_leaks() {
     let (d, at) = dw04_deepest();
     assert!(
@@ -232,7 +245,16 @@ fn flap_hinged_above_the_bottom_dw09_never_leaks() {
         t_end,
     );
     let s = run_checked(&c, t_end, |_| {});
-    eprintln!("DW_09 flap: {} steps", s.steps);
+    eprintln!(
+        "DW_09 flap: {} steps, contact corrections {}",
+        s.steps, s.contact.count
+    );
+    assert_eq!(
+        s.contact.count,
+        0,
+        "deepest slip {:.3} dx",
+        s.contact.deepest / s.dx
+    );
 }
 
 /// The geometry of the ghosts as the paddle moves (no time stepping): at 200 instants
