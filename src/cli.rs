@@ -67,9 +67,13 @@ enum Command {
         /// Replace the outputs of a previous run in --out.
         #[arg(long)]
         force: bool,
-        /// Write ParaView particle snapshots (vtk/*.vtu and particles.pvd) every T seconds (SPH).
+        /// Write ParaView snapshots every T seconds: SPH particles (vtk/particles_*.vtu,
+        /// particles.pvd), the BEM boundary (vtk/boundary_*.vtp, boundary.pvd).
         #[arg(long, value_name = "T")]
         vtk_every: Option<f64>,
+        /// With --vtk-every (SPH): also the ghost particles (vtk/ghosts_*.vtu, ghosts.pvd).
+        #[arg(long, requires = "vtk_every")]
+        vtk_ghosts: bool,
     },
     /// Validate a case and print what a run would do, running nothing.
     Check {
@@ -284,13 +288,15 @@ pub fn main() -> ExitCode {
 }
 
 /// The files a run writes; `--force` removes these and only these.
-const RUN_OUTPUTS: [&str; 7] = [
+const RUN_OUTPUTS: [&str; 9] = [
     "summary.json",
     "probes.csv",
     "energy.csv",
     "surface",
     "vtk",
     "particles.pvd",
+    "boundary.pvd",
+    "ghosts.pvd",
     "plots",
 ];
 
@@ -332,6 +338,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             out,
             force,
             vtk_every,
+            vtk_ghosts,
         } => {
             let case =
                 match load(&case, &set, resolution, solver).and_then(|c| with_t_end(c, t_end)) {
@@ -372,7 +379,18 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     )));
                 }
             }
-            crate::report::run_one(&case, solver, n, &pool, &out, vtk_every, true)
+            crate::report::run_one(
+                &case,
+                solver,
+                n,
+                &pool,
+                &out,
+                crate::report::VtkOptions {
+                    every: vtk_every,
+                    ghosts: vtk_ghosts,
+                },
+                true,
+            )
         }
         Command::Check {
             case,

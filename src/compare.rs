@@ -163,7 +163,7 @@ fn run_cached(
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     eprintln!("  running {label} ...");
     let started = Instant::now();
-    let r = crate::report::run_one(case, solver, threads, pool, dir, None, false);
+    let r = crate::report::run_one(case, solver, threads, pool, dir, Default::default(), false);
     // A BEM failure or a guard's stop has written summary.json with its status;
     // that is the result of this run and is kept.
     let summary: Summary = std::fs::read_to_string(dir.join("summary.json"))

@@ -101,6 +101,15 @@ pub fn describe(case: &Case, solver: SolverChoice) -> String {
     s
 }
 
+/// ParaView output of a run: `--vtk-every` and `--vtk-ghosts`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct VtkOptions {
+    /// Interval (s) of the snapshots; None for none.
+    pub every: Option<Real>,
+    /// The SPH's ghost particles too.
+    pub ghosts: bool,
+}
+
 /// Runs one case with the chosen solver into `out` (which exists), with a
 /// progress bar on a terminal, and prints the closing paragraph.
 pub fn run_one(
@@ -109,9 +118,13 @@ pub fn run_one(
     threads: usize,
     pool: &rayon::ThreadPool,
     out: &Path,
-    vtk_every: Option<Real>,
+    vtk: VtkOptions,
     verbose: bool,
 ) -> Result<ExitCode> {
+    let VtkOptions {
+        every: vtk_every,
+        ghosts: vtk_ghosts,
+    } = vtk;
     let bar = indicatif::ProgressBar::new(1000);
     bar.set_style(
         indicatif::ProgressStyle::with_template(
@@ -131,6 +144,7 @@ pub fn run_one(
                 threads,
                 progress: Some(progress),
                 vtk_every,
+                vtk_ghosts,
                 ..Default::default()
             };
             let r = pool.install(|| sph::run::run_case(case, &opts, out));
@@ -141,6 +155,7 @@ pub fn run_one(
             let opts = bem::RunOptions {
                 threads,
                 progress: Some(progress),
+                vtk_every,
                 ..Default::default()
             };
             let r = pool.install(|| bem::run_case(case, &opts, out));

@@ -187,7 +187,15 @@ pub fn run_sweep(
         }
         std::fs::create_dir_all(&dir)?;
         eprintln!("  {name} ...");
-        let r = crate::report::run_one(case, plan.solver, threads, pool, &dir, None, false);
+        let r = crate::report::run_one(
+            case,
+            plan.solver,
+            threads,
+            pool,
+            &dir,
+            Default::default(),
+            false,
+        );
         if let Err(e) = &r {
             eprintln!("  {name}: {e:#}");
         }

@@ -97,6 +97,8 @@ pub struct RunOptions {
     pub threads: usize,
     /// Called after every step with the simulated time (s).
     pub progress: Option<Box<dyn Fn(f64) + Send + Sync>>,
+    /// Interval (s) of the ParaView boundary snapshots vtk/boundary_NNNNNN.vtp and boundary.pvd.
+    pub vtk_every: Option<f64>,
 }
 
 /// Runs a case with the BEM-MEL solver, writing into `out_dir` (which exists):

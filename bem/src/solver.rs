@@ -309,6 +309,39 @@ impl Simulation {
     }
 }
 
+/// Writes the whole boundary at `flow` as `vtk/boundary_NNNNNN.vtp` (a closed
+/// polyline, counter-clockwise: bottom, end wall, free surface, paddle) with phi,
+/// dphi/dn (the mean of a corner's two), the fluid velocity and a free-surface
+/// flag, and rewrites `boundary.pvd`.
+fn write_boundary_vtk(
+    out_dir: &Path,
+    flow: &Flow,
+    index: usize,
+    t: Real,
+    entries: &mut Vec<(Real, String)>,
+) -> std::io::Result<()> {
+    use tank::vtk::{write_collection, write_polyline, PointArray};
+    let b = &flow.boundary;
+    let xy: Vec<[Real; 2]> = b.points.iter().map(|p| [p.x, p.y]).collect();
+    let dphidn: Vec<Real> = flow.field.q.iter().map(|q| 0.5 * (q[0] + q[1])).collect();
+    let u: Vec<[Real; 2]> = flow.velocity.iter().map(|v| [v.x, v.y]).collect();
+    let fs: Vec<u8> = b.dirichlet.iter().map(|&d| u8::from(d)).collect();
+    std::fs::create_dir_all(out_dir.join("vtk"))?;
+    let name = format!("vtk/boundary_{index:06}.vtp");
+    write_polyline(
+        &out_dir.join(&name),
+        &xy,
+        &[
+            PointArray::Scalar("phi", &flow.field.phi),
+            PointArray::Scalar("dphi_dn", &dphidn),
+            PointArray::Vector("velocity", &u),
+            PointArray::Flag("free_surface", &fs),
+        ],
+    )?;
+    entries.push((t, name));
+    write_collection(&out_dir.join("boundary.pvd"), entries)
+}
+
 /// Runs a case into `out_dir` (see [`crate::run_case`]).
 pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, BemError> {
     let start = Instant::now();
@@ -334,6 +367,8 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
     let mut max_vol_drift: Real = 0.0;
     let mut max_balance: Real = 0.0;
     let mut failure: Option<BemError> = None;
+    let mut vtk_entries: Vec<(Real, String)> = Vec::new();
+    let mut next_vtk = opts.vtk_every.map(|_| 0.0);
     loop {
         let flow = match sim.flow() {
             Ok(f) => f,
@@ -377,6 +412,12 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
                     ),
                 )?;
                 *done = true;
+            }
+        }
+        if let (Some(tv), Some(every)) = (next_vtk, opts.vtk_every) {
+            if sim.t >= tv - 0.5 * sim.dt {
+                write_boundary_vtk(out_dir, &flow, vtk_entries.len(), sim.t, &mut vtk_entries)?;
+                next_vtk = Some(tv + every);
             }
         }
         if let Some(cb) = &opts.progress {

@@ -24,6 +24,8 @@ pub struct RunOptions {
     pub progress: Option<Box<dyn Fn(Real) + Send + Sync>>,
     /// Interval (s) of the ParaView particle snapshots vtk/particles_NNNNNN.vtu and particles.pvd.
     pub vtk_every: Option<Real>,
+    /// With `vtk_every`, also the ghost particles: vtk/ghosts_NNNNNN.vtu and ghosts.pvd.
+    pub vtk_ghosts: bool,
 }
 
 /// Why a run could not be done (an instability is not an error: it ends the
@@ -76,7 +78,7 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         let t = solver.t;
         if let Some(every) = opts.vtk_every.filter(|&e| e > 0.0) {
             if t >= next_vtk - eps_t {
-                write_vtk(&mut solver, out_dir, &mut vtk_entries)?;
+                write_vtk(&mut solver, out_dir, &mut vtk_entries, opts.vtk_ghosts)?;
                 next_vtk += every;
             }
         }
@@ -214,8 +216,15 @@ fn write_outputs(
 
 /// Writes the particles (position, velocity, pressure, density, vorticity, the
 /// free-surface flag and the particle id) as `vtk/particles_NNNNNN.vtu` and
-/// rewrites `particles.pvd`.
-fn write_vtk(s: &mut Solver, dir: &Path, entries: &mut Vec<(Real, String)>) -> std::io::Result<()> {
+/// rewrites `particles.pvd`; with `ghosts`, the ghost particles as they were
+/// mirrored for the last force evaluation (position, velocity, pressure, density,
+/// body) as `vtk/ghosts_NNNNNN.vtu` and `ghosts.pvd`.
+fn write_vtk(
+    s: &mut Solver,
+    dir: &Path,
+    entries: &mut Vec<(Real, String)>,
+    ghosts: bool,
+) -> std::io::Result<()> {
     use tank::vtk::{write_collection, write_points, PointArray};
     let vdir = dir.join("vtk");
     std::fs::create_dir_all(&vdir)?;
@@ -243,6 +252,30 @@ fn write_vtk(s: &mut Solver, dir: &Path, entries: &mut Vec<(Real, String)>) -> s
             PointArray::Scalar("id", &ids),
         ],
     )?;
+    if ghosts {
+        let g = &s.eval.ghosts;
+        let xy: Vec<[Real; 2]> = g.pos.iter().map(|r| [r.x, r.y]).collect();
+        let u: Vec<[Real; 2]> = g.u.iter().map(|u| [u.x, u.y]).collect();
+        let body: Vec<Real> = g.body.iter().map(|&b| Real::from(b)).collect();
+        let gname = format!("ghosts_{:06}.vtu", entries.len());
+        write_points(
+            &vdir.join(&gname),
+            &xy,
+            &[
+                PointArray::Vector("velocity", &u),
+                PointArray::Scalar("pressure", &g.p),
+                PointArray::Scalar("density", &g.rho),
+                PointArray::Scalar("body", &body),
+            ],
+        )?;
+        let ghost_entries: Vec<(Real, String)> = entries
+            .iter()
+            .enumerate()
+            .map(|(i, (t, _))| (*t, format!("vtk/ghosts_{i:06}.vtu")))
+            .chain(std::iter::once((s.t, format!("vtk/{gname}"))))
+            .collect();
+        write_collection(&dir.join("ghosts.pvd"), &ghost_entries)?;
+    }
     entries.push((s.t, format!("vtk/{name}")));
     write_collection(&dir.join("particles.pvd"), entries)
 }

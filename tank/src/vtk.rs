@@ -52,6 +52,41 @@ pub fn write_points(path: &Path, xy: &[[Real; 2]], arrays: &[PointArray]) -> io:
         encode(&offs)
     ));
     s.push_str(&format!("<DataArray type=\"UInt8\" Name=\"types\" format=\"binary\">{}</DataArray>\n</Cells>\n<PointData>\n", encode(&vec![1u8; n])));
+    point_data(&mut s, arrays);
+    s.push_str("</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
+    write_atomic(path, s.as_bytes())
+}
+
+/// Writes a closed polyline through `xy` (m) as VTK XML PolyData (`.vtp`): one
+/// line cell through every point and back to the first, with the point arrays.
+pub fn write_polyline(path: &Path, xy: &[[Real; 2]], arrays: &[PointArray]) -> io::Result<()> {
+    let n = xy.len();
+    let mut s = String::with_capacity(64 * n + 1024);
+    s.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<PolyData>\n");
+    s.push_str(&format!(
+        "<Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"0\" NumberOfLines=\"1\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n<Points>\n"
+    ));
+    let pts = f64s(xy.iter().flat_map(|p| [p[0], p[1], 0.0]));
+    s.push_str(&format!("<DataArray type=\"Float64\" Name=\"position\" NumberOfComponents=\"3\" format=\"binary\">{}</DataArray>\n</Points>\n<Lines>\n", encode(&pts)));
+    let conn: Vec<u8> = (0..n as i64)
+        .chain(std::iter::once(0))
+        .flat_map(|i| i.to_le_bytes())
+        .collect();
+    let offs: Vec<u8> = (n as i64 + 1).to_le_bytes().to_vec();
+    s.push_str(&format!(
+        "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"binary\">{}</DataArray>\n",
+        encode(&conn)
+    ));
+    s.push_str(&format!(
+        "<DataArray type=\"Int64\" Name=\"offsets\" format=\"binary\">{}</DataArray>\n</Lines>\n<PointData>\n",
+        encode(&offs)
+    ));
+    point_data(&mut s, arrays);
+    s.push_str("</PointData>\n</Piece>\n</PolyData>\n</VTKFile>\n");
+    write_atomic(path, s.as_bytes())
+}
+
+fn point_data(s: &mut String, arrays: &[PointArray]) {
     for a in arrays {
         match a {
             PointArray::Scalar(name, v) => {
@@ -64,8 +99,6 @@ pub fn write_points(path: &Path, xy: &[[Real; 2]], arrays: &[PointArray]) -> io:
             PointArray::Flag(name, v) => s.push_str(&format!("<DataArray type=\"UInt8\" Name=\"{name}\" format=\"binary\">{}</DataArray>\n", encode(v))),
         }
     }
-    s.push_str("</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
-    write_atomic(path, s.as_bytes())
 }
 
 /// Writes the `.pvd` collection of `(time (s), file relative to the .pvd)`.
