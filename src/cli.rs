@@ -70,6 +70,17 @@ enum Command {
         /// Write ParaView particle snapshots (vtk/*.vtu and particles.pvd) every T seconds (SPH).
         #[arg(long, value_name = "T")]
         vtk_every: Option<f64>,
+        /// Write the full solver state to checkpoint.bin every T seconds of simulated time (see `nwt resume`).
+        #[arg(long, value_name = "T")]
+        checkpoint_every: Option<f64>,
+    },
+    /// Continue a run that was killed or interrupted from its last checkpoint (DIR/checkpoint.bin).
+    Resume {
+        /// The run's output directory.
+        dir: PathBuf,
+        /// Threads (default: those of the original run).
+        #[arg(long)]
+        threads: Option<usize>,
     },
     /// Validate a case and print what a run would do, running nothing.
     Check {
@@ -136,6 +147,8 @@ enum Command {
 pub enum ReportKind {
     /// E_kin(t) of the standing wave against Lighthill's eq. (9), the paper's Figs. 2 and 3.
     StandingWave,
+    /// The extreme and stiff cases of cases/extreme/, coarse and short: how each ended (Markdown + CSV).
+    Stability,
 }
 
 /// The folder of the bundled cases.
@@ -216,7 +229,9 @@ pub fn main() -> ExitCode {
 }
 
 /// The files a run writes; `--force` removes these and only these.
-const RUN_OUTPUTS: [&str; 7] = [
+const RUN_OUTPUTS: [&str; 9] = [
+    "checkpoint.bin",
+    "run.json",
     "summary.json",
     "probes.csv",
     "energy.csv",
@@ -264,12 +279,20 @@ fn run(cli: Cli) -> Result<ExitCode> {
             out,
             force,
             vtk_every,
+            checkpoint_every,
         } => {
             let case =
                 match load(&case, &set, resolution, solver).and_then(|c| with_t_end(c, t_end)) {
                     Ok(c) => c,
                     Err(e) => return Ok(bad_input(e)),
                 };
+            if let Some(c) = checkpoint_every {
+                if !(c.is_finite() && c > 0.0) {
+                    return Ok(bad_input(format!(
+                        "--checkpoint-every {c}: must be a positive number of seconds"
+                    )));
+                }
+            }
             if let Err(e) = check_out_dir(&out, force) {
                 return Ok(bad_input(e));
             }
@@ -304,8 +327,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     )));
                 }
             }
-            crate::report::run_one(&case, solver, n, &pool, &out, vtk_every, true)
+            let ctl = crate::resume::Control {
+                vtk_every,
+                checkpoint_every,
+                resume: false,
+            };
+            crate::resume::run_controlled(&case, solver, n, &pool, &out, ctl)
         }
+        Command::Resume { dir, threads } => crate::resume::resume(&dir, threads),
         Command::Check {
             case,
             solver,
@@ -361,6 +390,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 ReportKind::StandingWave => {
                     let out = out.unwrap_or_else(|| PathBuf::from("reports/standing-wave"));
                     crate::report::standing_wave(&out, &pool, n, max_resolution, periods)?;
+                }
+                ReportKind::Stability => {
+                    let out = out.unwrap_or_else(|| PathBuf::from("reports/stability"));
+                    crate::stability::report(&out, &pool, n)?;
                 }
             }
             Ok(ExitCode::SUCCESS)

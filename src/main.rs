@@ -3,6 +3,8 @@
 mod cli;
 mod plot;
 mod report;
+mod resume;
+mod stability;
 
 fn main() -> std::process::ExitCode {
     cli::main()

@@ -103,6 +103,7 @@ pub fn describe(case: &Case, solver: SolverChoice) -> String {
 
 /// Runs one case with the chosen solver into `out` (which exists), with a
 /// progress bar on a terminal, and prints the closing paragraph.
+#[allow(dead_code)] // `nwt run` goes through crate::resume::run_controlled (checkpoints, Ctrl-C)
 pub fn run_one(
     case: &Case,
     solver: SolverChoice,
@@ -166,7 +167,7 @@ pub fn run_one(
     Ok(ExitCode::SUCCESS)
 }
 
-fn closing_paragraph(s: &Summary, out: &Path) -> String {
+pub(crate) fn closing_paragraph(s: &Summary, out: &Path) -> String {
     let get = |k: &str| s.extra.get(k).and_then(|v| v.as_f64()).unwrap_or(Real::NAN);
     let what = match (s.particles, s.nodes) {
         (Some(p), _) => format!("{p} particles"),

@@ -84,6 +84,9 @@ pub enum BemError {
     /// An output file could not be written.
     #[error("output: {0}")]
     Io(#[from] std::io::Error),
+    /// The checkpoint to resume from cannot be used.
+    #[error(transparent)]
+    Checkpoint(#[from] tank::checkpoint::CheckpointError),
 }
 
 /// Options of a run given by the caller (the CLI).
@@ -97,6 +100,14 @@ pub struct RunOptions {
     pub threads: usize,
     /// Called after every step with the simulated time (s).
     pub progress: Option<Box<dyn Fn(f64) + Send + Sync>>,
+    /// Interval (s) of the checkpoints (`checkpoint.bin`, written atomically at the
+    /// first step at or after each multiple of the interval).
+    pub checkpoint_every: Option<f64>,
+    /// Continue from `checkpoint.bin` in the output directory instead of starting at t = 0.
+    pub resume: bool,
+    /// Polled after each step: when it returns true the run writes a checkpoint
+    /// and stops with status "stopped: interrupted".
+    pub interrupted: Option<Box<dyn Fn() -> bool + Send + Sync>>,
 }
 
 /// Runs a case with the BEM-MEL solver, writing into `out_dir` (which exists):

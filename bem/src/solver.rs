@@ -5,6 +5,9 @@ use std::path::Path;
 use std::time::Instant;
 
 use tank::case::{Case, InitialCondition, PaddleKind};
+use tank::checkpoint::{
+    file_len, truncate_series, CheckpointError, Decoder, Encoder, CHECKPOINT_FILE,
+};
 use tank::math::{Real, Vec2, PI};
 use tank::output::{write_surface, SeriesWriter, Summary};
 use tank::theory;
@@ -320,11 +323,9 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
     let names: Vec<&str> = std::iter::once("t")
         .chain(case.output.probes.iter().map(|p| p.name.as_str()))
         .collect();
-    let mut probes = SeriesWriter::create(&out_dir.join("probes.csv"), &names)?;
-    let mut energy = SeriesWriter::create(
-        &out_dir.join("energy.csv"),
-        &["t", "kinetic", "potential", "total", "mass", "work"],
-    )?;
+    let energy_names = ["t", "kinetic", "potential", "total", "mass", "work"];
+    let (probes_path, energy_path) = (out_dir.join("probes.csv"), out_dir.join("energy.csv"));
+    let ckpt_path = out_dir.join(CHECKPOINT_FILE);
     let interval = case.output.interval;
     let every = (interval / sim.dt).round().max(1.0) as u64;
     let mut snaps: Vec<(Real, bool)> = case.output.snapshots.iter().map(|&s| (s, false)).collect();
@@ -334,7 +335,81 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
     let mut max_vol_drift: Real = 0.0;
     let mut max_balance: Real = 0.0;
     let mut failure: Option<BemError> = None;
+    let mut next_checkpoint: Real = 0.0;
+    let mut wall_before: Real = 0.0;
+    let mut resumed_at: Option<Real> = None;
+    let (mut probes, mut energy) = if opts.resume {
+        let mut d = Decoder::open(&ckpt_path)?;
+        if d.solver != "bem" {
+            return Err(d
+                .invalid(format!("written by the {} solver, not the BEM", d.solver))
+                .into());
+        }
+        sim.read_checkpoint(&mut d)?;
+        v0 = d.opt_f64()?;
+        e0 = d.opt_f64()?;
+        max_vol_drift = d.f64()?;
+        max_balance = d.f64()?;
+        next_checkpoint = d.f64()?;
+        wall_before = d.f64()?;
+        let done = d.f64s()?;
+        if done.len() != snaps.len() {
+            return Err(d
+                .invalid(format!(
+                    "{} snapshots, the case has {}",
+                    done.len(),
+                    snaps.len()
+                ))
+                .into());
+        }
+        for (sn, &flag) in snaps.iter_mut().zip(&done) {
+            sn.1 = flag != 0.0;
+        }
+        let (lp, le) = (d.u64()?, d.u64()?);
+        d.done()?;
+        truncate_series(&probes_path, lp)?;
+        truncate_series(&energy_path, le)?;
+        resumed_at = Some(sim.t);
+        (
+            SeriesWriter::append(&probes_path, names.len())?,
+            SeriesWriter::append(&energy_path, energy_names.len())?,
+        )
+    } else {
+        (
+            SeriesWriter::create(&probes_path, &names)?,
+            SeriesWriter::create(&energy_path, &energy_names)?,
+        )
+    };
     loop {
+        let interrupted = opts.interrupted.as_ref().is_some_and(|f| f());
+        let ce = opts.checkpoint_every.filter(|&e| e > 0.0);
+        let due = ce.is_some() && sim.t >= next_checkpoint - 1e-9 * sim.dt;
+        if (due && sim.steps > 0) || interrupted {
+            {
+                if let Some(ce) = ce {
+                    while next_checkpoint <= sim.t + 1e-9 * sim.dt {
+                        next_checkpoint += ce;
+                    }
+                }
+                let mut e = Encoder::new("bem");
+                sim.write_checkpoint(&mut e);
+                e.opt_f64(v0);
+                e.opt_f64(e0);
+                e.f64(max_vol_drift);
+                e.f64(max_balance);
+                e.f64(next_checkpoint);
+                e.f64(wall_before + start.elapsed().as_secs_f64());
+                let done: Vec<Real> = snaps.iter().map(|s| Real::from(u8::from(s.1))).collect();
+                e.f64s(&done);
+                e.u64(file_len(&probes_path));
+                e.u64(file_len(&energy_path));
+                e.write(&ckpt_path)?;
+            }
+        }
+        if interrupted {
+            status = "stopped: interrupted".to_owned();
+            break;
+        }
         let flow = match sim.flow() {
             Ok(f) => f,
             Err(e) => {
@@ -462,6 +537,9 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
         "energy_units",
         "per unit width and unit density (m^4/s^2); mass kg/m".into(),
     );
+    if let Some(t) = resumed_at {
+        put("resumed_at", t.into());
+    }
     if let Some(b) = sim.model.beach {
         put("beach_start_m", b.start.into());
         put("beach_nu_max_per_s", b.nu_max.into());
@@ -476,7 +554,7 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
         steps: sim.steps,
         dt: sim.dt,
         t_end: sim.t,
-        wall_time: start.elapsed().as_secs_f64(),
+        wall_time: wall_before + start.elapsed().as_secs_f64(),
         threads: rayon::current_num_threads(),
         extra,
     };
@@ -488,6 +566,65 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
 }
 
 impl Simulation {
+    /// Writes the state a resumed run needs (time, free surface, work, bottom grading).
+    pub fn write_checkpoint(&self, e: &mut Encoder) {
+        e.f64(self.t);
+        e.u64(self.steps);
+        e.f64(self.dt);
+        e.vec2s(&self.state.nodes);
+        e.f64s(&self.state.phi);
+        e.f64(self.work);
+        e.opt_f64(self.last_power);
+        let g = self.model.spacing.bottom_grading;
+        e.u64(u64::from(g.is_some()));
+        let g = g.unwrap_or(Grading {
+            fine: 0.0,
+            coarse: 0.0,
+            growth: 0.0,
+            fine_end: 0.0,
+        });
+        for v in [g.fine, g.coarse, g.growth, g.fine_end] {
+            e.f64(v);
+        }
+    }
+
+    /// Restores the state written by [`Simulation::write_checkpoint`] into a
+    /// simulation set up from the same case.
+    pub fn read_checkpoint(&mut self, d: &mut Decoder) -> Result<(), CheckpointError> {
+        let t = d.f64()?;
+        let steps = d.u64()?;
+        let dt = d.f64()?;
+        if dt.to_bits() != self.dt.to_bits() {
+            return Err(d.invalid(format!(
+                "time step {dt} s, but the case gives {} s",
+                self.dt
+            )));
+        }
+        let nodes = d.vec2s()?;
+        let phi = d.f64s()?;
+        if nodes.len() != phi.len() || nodes.len() < 2 {
+            return Err(d.invalid(format!(
+                "{} free-surface nodes and {} potentials",
+                nodes.len(),
+                phi.len()
+            )));
+        }
+        self.work = d.f64()?;
+        self.last_power = d.opt_f64()?;
+        let graded = d.u64()? != 0;
+        let g = Grading {
+            fine: d.f64()?,
+            coarse: d.f64()?,
+            growth: d.f64()?,
+            fine_end: d.f64()?,
+        };
+        self.model.spacing.bottom_grading = graded.then_some(g);
+        self.t = t;
+        self.steps = steps;
+        self.state = SurfaceState { nodes, phi };
+        Ok(())
+    }
+
     /// Number of boundary nodes (points of the collocation system) of the current geometry.
     pub fn model_nodes(&self) -> usize {
         let mut nodes = self.state.nodes.clone();

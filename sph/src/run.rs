@@ -5,6 +5,9 @@ use std::path::Path;
 use std::time::Instant;
 
 use tank::case::Case;
+use tank::checkpoint::{
+    file_len, truncate_series, CheckpointError, Decoder, Encoder, CHECKPOINT_FILE,
+};
 use tank::math::Real;
 use tank::output::{write_surface, SeriesWriter, Summary};
 
@@ -24,6 +27,83 @@ pub struct RunOptions {
     pub progress: Option<Box<dyn Fn(Real) + Send + Sync>>,
     /// Interval (s) of the ParaView particle snapshots vtk/particles_NNNNNN.vtu and particles.pvd.
     pub vtk_every: Option<Real>,
+    /// Interval (s) of the checkpoints (`checkpoint.bin`, written atomically). A
+    /// checkpoint is taken at the first step at or after each multiple of the
+    /// interval at which the particles are reordered (every `sort_every` = 20 steps).
+    pub checkpoint_every: Option<Real>,
+    /// Continue from `checkpoint.bin` in the output directory instead of starting at t = 0.
+    pub resume: bool,
+    /// Polled after each step: when it returns true the run writes a checkpoint
+    /// and stops with status "stopped: interrupted".
+    pub interrupted: Option<Box<dyn Fn() -> bool + Send + Sync>>,
+}
+
+/// What the run loop carries besides the solver, saved in a checkpoint.
+#[derive(Debug, Clone, Default)]
+struct Progress {
+    next_output: Real,
+    next_snapshot: u64,
+    next_vtk: Real,
+    next_checkpoint: Real,
+    vtk_entries: Vec<(Real, String)>,
+    e0: Real,
+    mass0: Real,
+    max_rho_dev: Real,
+    max_speed: Real,
+    max_excess: Real,
+    max_abs_work: Real,
+    step_time: Real,
+    wall_before: Real,
+    resumed_at: Option<Real>,
+}
+
+impl Progress {
+    fn write(&self, e: &mut Encoder) {
+        e.f64(self.next_output);
+        e.u64(self.next_snapshot);
+        e.f64(self.next_vtk);
+        e.f64(self.next_checkpoint);
+        e.u64(self.vtk_entries.len() as u64);
+        for (t, name) in &self.vtk_entries {
+            e.f64(*t);
+            e.str(name);
+        }
+        for v in [
+            self.e0,
+            self.mass0,
+            self.max_rho_dev,
+            self.max_speed,
+            self.max_excess,
+            self.max_abs_work,
+            self.step_time,
+            self.wall_before,
+        ] {
+            e.f64(v);
+        }
+    }
+    fn read(d: &mut Decoder) -> Result<Self, CheckpointError> {
+        let mut p = Self {
+            next_output: d.f64()?,
+            next_snapshot: d.u64()?,
+            next_vtk: d.f64()?,
+            next_checkpoint: d.f64()?,
+            ..Self::default()
+        };
+        let n = d.u64()?;
+        for _ in 0..n {
+            let t = d.f64()?;
+            p.vtk_entries.push((t, d.str()?));
+        }
+        p.e0 = d.f64()?;
+        p.mass0 = d.f64()?;
+        p.max_rho_dev = d.f64()?;
+        p.max_speed = d.f64()?;
+        p.max_excess = d.f64()?;
+        p.max_abs_work = d.f64()?;
+        p.step_time = d.f64()?;
+        p.wall_before = d.f64()?;
+        Ok(p)
+    }
 }
 
 /// Why a run could not be done (an instability is not an error: it ends the
@@ -36,6 +116,9 @@ pub enum RunError {
     /// An output could not be written.
     #[error("writing outputs: {0}")]
     Io(#[from] std::io::Error),
+    /// The checkpoint to resume from cannot be used.
+    #[error(transparent)]
+    Checkpoint(#[from] CheckpointError),
 }
 
 /// Runs the SPH on `case` and writes into `out_dir` (which must exist).
@@ -52,51 +135,107 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     let names: Vec<&str> = std::iter::once("t")
         .chain(case.output.probes.iter().map(|p| p.name.as_str()))
         .collect();
-    let mut probes = SeriesWriter::create(&out_dir.join("probes.csv"), &names)?;
-    let mut energy = SeriesWriter::create(
-        &out_dir.join("energy.csv"),
-        &["t", "kinetic", "potential", "total", "mass"],
-    )?;
+    let energy_names = ["t", "kinetic", "potential", "total", "mass"];
+    let (probes_path, energy_path) = (out_dir.join("probes.csv"), out_dir.join("energy.csv"));
+    let ckpt_path = out_dir.join(CHECKPOINT_FILE);
+    let (mut pr, mut probes, mut energy) = if opts.resume {
+        let mut d = Decoder::open(&ckpt_path)?;
+        if d.solver != "sph" {
+            return Err(d
+                .invalid(format!("written by the {} solver, not the SPH", d.solver))
+                .into());
+        }
+        solver.read_checkpoint(&mut d)?;
+        let mut pr = Progress::read(&mut d)?;
+        let (lp, le) = (d.u64()?, d.u64()?);
+        d.done()?;
+        truncate_series(&probes_path, lp)?;
+        truncate_series(&energy_path, le)?;
+        pr.resumed_at = Some(solver.t);
+        (
+            pr,
+            SeriesWriter::append(&probes_path, names.len())?,
+            SeriesWriter::append(&energy_path, energy_names.len())?,
+        )
+    } else {
+        let pr = Progress {
+            e0: solver.kinetic_energy() + solver.potential_energy(),
+            mass0: solver.mass(),
+            ..Progress::default()
+        };
+        (
+            pr,
+            SeriesWriter::create(&probes_path, &names)?,
+            SeriesWriter::create(&energy_path, &energy_names)?,
+        )
+    };
     let t_end = case.output.t_end;
     let interval = case.output.interval;
     let mut snapshots: Vec<Real> = case.output.snapshots.clone();
     snapshots.sort_by(Real::total_cmp);
-    let mut next_snapshot = 0;
-    let mut next_output = 0.0;
-    let e0 = solver.kinetic_energy() + solver.potential_energy();
-    let mass0 = solver.mass();
-    let mut max_rho_dev: Real = 0.0;
-    let mut max_speed: Real = 0.0;
     let eps_t = 1e-9 * solver.dt;
     let mut status = "completed".to_owned();
-    let mut step_time = 0.0;
-    let mut next_vtk = 0.0;
-    let mut vtk_entries: Vec<(Real, String)> = Vec::new();
+    // The energy at the last output, waiting for the work up to that time (known
+    // after the next step's first stage).
+    let mut pending_energy: Option<Real> = None;
     loop {
         let t = solver.t;
         if let Some(every) = opts.vtk_every.filter(|&e| e > 0.0) {
-            if t >= next_vtk - eps_t {
-                write_vtk(&mut solver, out_dir, &mut vtk_entries)?;
-                next_vtk += every;
+            if t >= pr.next_vtk - eps_t {
+                write_vtk(&mut solver, out_dir, &mut pr.vtk_entries)?;
+                pr.next_vtk += every;
             }
         }
-        if t >= next_output - eps_t {
-            write_outputs(&solver, &case, &mut probes, &mut energy)?;
-            next_output += interval;
+        if t >= pr.next_output - eps_t {
+            let total = write_outputs(&solver, &case, &mut probes, &mut energy)?;
+            pending_energy = Some(total);
+            pr.next_output += interval;
         }
-        while next_snapshot < snapshots.len() && t >= snapshots[next_snapshot] - 0.5 * solver.dt {
+        while (pr.next_snapshot as usize) < snapshots.len()
+            && t >= snapshots[pr.next_snapshot as usize] - 0.5 * solver.dt
+        {
             write_snapshot(&solver, out_dir, t)?;
-            next_snapshot += 1;
+            pr.next_snapshot += 1;
         }
         if t >= t_end - eps_t {
             break;
         }
+        let interrupted = opts.interrupted.as_ref().is_some_and(|f| f());
+        let every = opts.checkpoint_every.filter(|&e| e > 0.0);
+        let due = every.is_some() && t >= pr.next_checkpoint - eps_t;
+        // An interrupted run goes on to the next reordering step (at most
+        // sort_every steps) so that its last checkpoint can be resumed bit for bit.
+        if (due || interrupted) && solver.at_rebuild() {
+            {
+                if let Some(every) = every {
+                    while pr.next_checkpoint <= t + eps_t {
+                        pr.next_checkpoint += every;
+                    }
+                }
+                let mut e = Encoder::new("sph");
+                solver.write_checkpoint(&mut e);
+                let mut saved = pr.clone();
+                saved.wall_before += start.elapsed().as_secs_f64();
+                saved.write(&mut e);
+                e.u64(file_len(&probes_path));
+                e.u64(file_len(&energy_path));
+                e.write(&ckpt_path)?;
+                if interrupted {
+                    status = "stopped: interrupted".to_owned();
+                    break;
+                }
+            }
+        }
         let s0 = Instant::now();
         solver.step();
-        step_time += s0.elapsed().as_secs_f64();
+        pr.step_time += s0.elapsed().as_secs_f64();
+        if let (Some(e), Some(_)) = (pending_energy.take(), solver.paddle) {
+            pr.max_excess = pr.max_excess.max(e - pr.e0 - solver.work);
+        }
+        pr.max_abs_work = pr.max_abs_work.max(solver.work.abs());
         let (d, v) = solver.extremes();
-        max_rho_dev = max_rho_dev.max(d);
-        max_speed = max_speed.max(v);
+        pr.max_rho_dev = pr.max_rho_dev.max(d);
+        pr.max_speed = pr.max_speed.max(v);
         if let Err(e) = solver.check() {
             status = format!("stopped: {e}");
             break;
@@ -105,8 +244,10 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
             p(solver.t);
         }
     }
+    let (mass0, e0, max_rho_dev, max_speed, step_time) =
+        (pr.mass0, pr.e0, pr.max_rho_dev, pr.max_speed, pr.step_time);
     let e1 = solver.kinetic_energy() + solver.potential_energy();
-    let wall = start.elapsed().as_secs_f64();
+    let wall = pr.wall_before + start.elapsed().as_secs_f64();
     // Solver::from_case has refused a case without [sph].
     let sp = case.sph.clone().ok_or_else(|| SphError::Unsupported {
         field: "sph".into(),
@@ -151,6 +292,22 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         solver.eval.list_builds.into(),
     );
     put(&mut extra, "probe_method", PROBE_METHOD.into());
+    if solver.paddle.is_some() {
+        put(&mut extra, "paddle_work_m4_s2", solver.work.into());
+        put(
+            &mut extra,
+            "max_energy_above_work_m4_s2",
+            pr.max_excess.into(),
+        );
+        put(
+            &mut extra,
+            "max_abs_paddle_work_m4_s2",
+            pr.max_abs_work.into(),
+        );
+    }
+    if let Some(t) = pr.resumed_at {
+        put(&mut extra, "resumed_at", t.into());
+    }
     put(&mut extra, "t_nd", (solver.t / case.time_scale()).into());
     let summary = Summary {
         case: case.name.clone(),
@@ -170,12 +327,13 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     Ok(summary)
 }
 
+/// Writes a row of probes.csv and energy.csv; returns the total energy.
 fn write_outputs(
     s: &Solver,
     case: &Case,
     probes: &mut SeriesWriter,
     energy: &mut SeriesWriter,
-) -> std::io::Result<()> {
+) -> std::io::Result<Real> {
     if !case.output.probes.is_empty() {
         let field = ProbeField::new(&s.state.r, &s.state.rho, &s.eval.mass, s.eval.kernel, s.dx);
         let mut row = vec![s.t];
@@ -190,7 +348,8 @@ fn write_outputs(
         probes.row(&[s.t])?;
     }
     let (k, p) = (s.kinetic_energy(), s.potential_energy());
-    energy.row(&[s.t, k, p, k + p, s.mass()])
+    energy.row(&[s.t, k, p, k + p, s.mass()])?;
+    Ok(k + p)
 }
 
 /// Writes the particles (position, velocity, pressure, density, vorticity, the

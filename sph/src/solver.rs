@@ -163,6 +163,52 @@ impl Evaluator {
         self.list.mean_count()
     }
 
+    /// Power of the wave maker's paddle on the fluid (m^4/s^3 per unit density):
+    /// the pressure and viscous forces of eq. (5) that the ghosts mirrored for `body` exert
+    /// on their fluid neighbours, each dotted with the body's velocity at the
+    /// ghost, summed, divided by rho0. Reads the fields of the last evaluation
+    /// ([`Evaluator::rates`]) of `n` fluid particles; each particle gathers its own
+    /// share and the shares are summed serially, so the value does not depend on
+    /// the number of threads.
+    pub fn paddle_power(&self, n: usize, body: u16) -> Real {
+        let f = self.fields();
+        let k = self.kernel;
+        let s = self.params;
+        let m = self.ghosts.motion[body as usize];
+        let tiny = 1e-12 * k.h * k.h;
+        let shares: Vec<Real> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let mut p = 0.0;
+                for &j in self.list.of(i) {
+                    let j = j as usize;
+                    // The paddle's ghosts, and those of the bottom behind a piston's
+                    // foot, mirrored through its corner (they stand for the paddle there).
+                    if j < n || self.ghosts.field_body[j - n] != body {
+                        continue;
+                    }
+                    let rij = f.r[i] - f.r[j];
+                    let r2 = rij.norm_squared();
+                    let (_, fw) = k.w_and_f(r2);
+                    if fw == 0.0 || r2 < tiny {
+                        continue;
+                    }
+                    let fv = fw * f.vol[j];
+                    let u_dot_r = (f.u[j] - f.u[i]).dot(&rij);
+                    let force = f.vol[i]
+                        * (-(f.p[j] + f.p[i]) + s.alpha * k.h * s.c0 * s.rho0 * (-u_dot_r / r2))
+                        * fv
+                        * rij;
+                    let d = f.r[j] - m.pivot;
+                    let ub = m.velocity + m.omega * Vec2::new(-d.y, d.x);
+                    p += force.dot(&ub);
+                }
+                p
+            })
+            .collect();
+        shares.iter().sum::<Real>() / s.rho0
+    }
+
     /// Forces the neighbour lists to be rebuilt at the next evaluation.
     pub fn invalidate(&mut self) {
         self.list_r.clear();
@@ -391,6 +437,11 @@ pub struct Solver {
     kbuf: Vec<Rates>,
     /// Reorder the particles by cell every this many steps.
     pub sort_every: u64,
+    /// Work done on the fluid by the paddle from t = 0 to the start of the last
+    /// step (m^4/s^2 per unit density; trapezoid in time of [`Evaluator::paddle_power`]).
+    pub work: Real,
+    /// The paddle's power at the start of the last step (m^4/s^3 per unit density).
+    pub last_power: Option<Real>,
 }
 
 impl Solver {
@@ -486,6 +537,8 @@ impl Solver {
             kbuf: vec![Rates::default(); n],
             state,
             sort_every: 20,
+            work: 0.0,
+            last_power: None,
         };
         // Departure from DESIGN section 4 (m = rho0 dx^2 for all): with the hydrostatic
         // initial density, a common mass would give V = m/rho < dx^2 at depth and an
@@ -528,7 +581,14 @@ impl Solver {
         // k1
         let k = self.eval.rates(t, &self.y0);
         self.acc.copy_from_slice(k);
-        self.ytmp.set_axpy(&self.y0, 0.5 * dt, k);
+        self.ytmp.set_axpy(&self.y0, 0.5 * dt, &self.acc);
+        if let Some(p) = self.paddle {
+            let power = self.eval.paddle_power(self.y0.len(), p.body);
+            if let Some(last) = self.last_power {
+                self.work += 0.5 * dt * (last + power);
+            }
+            self.last_power = Some(power);
+        }
         // k2
         let k = self.eval.rates(t + 0.5 * dt, &self.ytmp);
         self.acc
@@ -556,6 +616,68 @@ impl Solver {
         self.acc = acc;
         self.t = t + dt;
         self.steps += 1;
+    }
+
+    /// Whether a checkpoint may be taken now: the next step starts by reordering the
+    /// particles and rebuilding the neighbour lists, so a solver restored from this
+    /// state takes bit for bit the same steps as this one.
+    pub fn at_rebuild(&self) -> bool {
+        self.steps % self.sort_every == 0
+    }
+
+    /// Writes the state a resumed run needs (time, particles, masses, ids, work) into a checkpoint.
+    pub fn write_checkpoint(&self, e: &mut tank::checkpoint::Encoder) {
+        e.f64(self.t);
+        e.u64(self.steps);
+        e.f64(self.dt);
+        e.vec2s(&self.state.r);
+        e.vec2s(&self.state.u);
+        e.f64s(&self.state.rho);
+        e.u32s(&self.id);
+        e.f64s(&self.eval.mass);
+        e.f64(self.potential_ref);
+        e.f64(self.work);
+        e.opt_f64(self.last_power);
+        e.u64(self.eval.list_builds);
+    }
+
+    /// Restores the state written by [`Solver::write_checkpoint`] into a solver
+    /// built from the same case.
+    pub fn read_checkpoint(
+        &mut self,
+        d: &mut tank::checkpoint::Decoder,
+    ) -> Result<(), tank::checkpoint::CheckpointError> {
+        let t = d.f64()?;
+        let steps = d.u64()?;
+        let dt = d.f64()?;
+        if dt.to_bits() != self.dt.to_bits() {
+            return Err(d.invalid(format!(
+                "time step {dt} s, but the case gives {} s",
+                self.dt
+            )));
+        }
+        let r = d.vec2s()?;
+        let u = d.vec2s()?;
+        let rho = d.f64s()?;
+        let id = d.u32s()?;
+        let mass = d.f64s()?;
+        let n = self.particles();
+        if [r.len(), u.len(), rho.len(), id.len(), mass.len()] != [n; 5] {
+            return Err(d.invalid(format!("{} particles, but the case gives {n}", r.len())));
+        }
+        self.potential_ref = d.f64()?;
+        self.work = d.f64()?;
+        self.last_power = d.opt_f64()?;
+        self.eval.list_builds = d.u64()?;
+        self.t = t;
+        self.steps = steps;
+        self.state = State { r, u, rho };
+        self.id = id;
+        self.eval.mass = mass;
+        self.y0.clone_from(&self.state);
+        self.ytmp.clone_from(&self.state);
+        self.eval.invalidate();
+        Ok(())
     }
 
     /// Checks the guards; the first particle that fails (lowest id) is reported.

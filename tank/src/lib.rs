@@ -8,6 +8,7 @@
 
 pub mod advice;
 pub mod case;
+pub mod checkpoint;
 pub mod math;
 pub mod metrics;
 pub mod output;

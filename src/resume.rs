@@ -1,0 +1,193 @@
+//! Checkpointed runs, `nwt resume DIR`, and Ctrl-C: a run started with
+//! `--checkpoint-every T` stores its case and options in `DIR/run.json` and its
+//! full solver state in `DIR/checkpoint.bin` (atomically, every T seconds of
+//! simulated time); `nwt resume DIR` rebuilds the solver from them, cuts the time
+//! series back to the checkpoint and goes on, so that the outputs are those of an
+//! uninterrupted run, bit for bit.
+
+use std::path::Path;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use anyhow::{Context, Result};
+use tank::case::Case;
+use tank::checkpoint::{RunDescription, CHECKPOINT_FILE};
+use tank::math::Real;
+
+use crate::cli::{SolverChoice, EXIT_BAD_INPUT, EXIT_UNSTABLE};
+
+/// Exit status of a run stopped by Ctrl-C (SIGINT), after its final checkpoint and summary.
+pub const EXIT_INTERRUPTED: u8 = 130;
+
+/// Options of a run besides the case and the solver.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Control {
+    /// ParaView snapshots every this many seconds (SPH).
+    pub vtk_every: Option<Real>,
+    /// Checkpoint every this many seconds of simulated time.
+    pub checkpoint_every: Option<Real>,
+    /// Continue from DIR/checkpoint.bin.
+    pub resume: bool,
+}
+
+/// Set by the Ctrl-C handler; polled by the solvers after each step.
+fn interrupt_flag() -> Arc<AtomicBool> {
+    static FLAG: std::sync::OnceLock<Arc<AtomicBool>> = std::sync::OnceLock::new();
+    FLAG.get_or_init(|| {
+        let f = Arc::new(AtomicBool::new(false));
+        let g = f.clone();
+        // A second handler cannot be installed; without one, Ctrl-C kills the run
+        // as before (every file it wrote is whole either way).
+        let _ = ctrlc::set_handler(move || g.store(true, Ordering::SeqCst));
+        f
+    })
+    .clone()
+}
+
+/// Runs `case` into `out` (which exists) with checkpoints and Ctrl-C handling;
+/// prints the closing paragraph; the exit status says how the run ended.
+pub fn run_controlled(
+    case: &Case,
+    solver: SolverChoice,
+    threads: usize,
+    pool: &rayon::ThreadPool,
+    out: &Path,
+    ctl: Control,
+) -> Result<ExitCode> {
+    if !ctl.resume {
+        let desc = RunDescription {
+            solver: solver_name(solver).into(),
+            case_toml: toml::to_string(case).context("writing the case as TOML")?,
+            threads,
+            vtk_every: ctl.vtk_every,
+            checkpoint_every: ctl.checkpoint_every,
+        };
+        desc.write(out)?;
+    }
+    let bar = indicatif::ProgressBar::new(1000);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% t = {msg} ETA {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let t_end = case.output.t_end;
+    let b = bar.clone();
+    let progress: Box<dyn Fn(f64) + Send + Sync> = Box::new(move |t| {
+        b.set_position((1000.0 * t / t_end) as u64);
+        b.set_message(format!("{t:.3} s"));
+    });
+    let flag = interrupt_flag();
+    let interrupted = move || flag.load(Ordering::SeqCst);
+    let summary = match solver {
+        SolverChoice::Sph => {
+            let opts = sph::run::RunOptions {
+                threads,
+                vtk_every: ctl.vtk_every,
+                checkpoint_every: ctl.checkpoint_every,
+                resume: ctl.resume,
+                interrupted: Some(Box::new(interrupted)),
+                progress: Some(progress),
+                ..Default::default()
+            };
+            let r = pool.install(|| sph::run::run_case(case, &opts, out));
+            bar.finish_and_clear();
+            r.with_context(|| format!("running {} with the SPH", case.name))?
+        }
+        SolverChoice::Bem => {
+            let opts = bem::RunOptions {
+                threads,
+                checkpoint_every: ctl.checkpoint_every,
+                resume: ctl.resume,
+                interrupted: Some(Box::new(interrupted)),
+                progress: Some(progress),
+                ..Default::default()
+            };
+            let r = pool.install(|| bem::run_case(case, &opts, out));
+            bar.finish_and_clear();
+            r.with_context(|| {
+                format!(
+                    "running {} with the BEM (outputs up to the failure are in {})",
+                    case.name,
+                    out.display()
+                )
+            })?
+        }
+        SolverChoice::Coupled => anyhow::bail!("--solver coupled is not built yet (issue 5)"),
+    };
+    println!("{}", crate::report::closing_paragraph(&summary, out));
+    if summary.status == "stopped: interrupted" {
+        eprintln!(
+            "interrupted at t = {:.6} s; continue with `nwt resume {}`",
+            summary.t_end,
+            out.display()
+        );
+        return Ok(ExitCode::from(EXIT_INTERRUPTED));
+    }
+    if summary.status.starts_with("stopped") && summary.status.contains("unstable") {
+        eprintln!("error: {}", summary.status);
+        return Ok(ExitCode::from(EXIT_UNSTABLE));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn solver_name(s: SolverChoice) -> &'static str {
+    match s {
+        SolverChoice::Sph => "sph",
+        SolverChoice::Bem => "bem",
+        SolverChoice::Coupled => "coupled",
+    }
+}
+
+/// `nwt resume DIR`: continues the run in DIR from its last checkpoint.
+pub fn resume(dir: &Path, threads: Option<usize>) -> Result<ExitCode> {
+    let bad = |msg: String| {
+        eprintln!("error: {msg}");
+        Ok(ExitCode::from(EXIT_BAD_INPUT))
+    };
+    if !dir.join(CHECKPOINT_FILE).is_file() {
+        return bad(format!(
+            "{}: no {CHECKPOINT_FILE} (was the run started with --checkpoint-every?)",
+            dir.display()
+        ));
+    }
+    let desc = match RunDescription::read(dir) {
+        Ok(d) => d,
+        Err(e) => return bad(e.to_string()),
+    };
+    let file = dir.join(tank::checkpoint::RUN_FILE).display().to_string();
+    let case = match Case::parse(&desc.case_toml, &file, &[]).and_then(|c| {
+        c.validate(&file)?;
+        Ok(c)
+    }) {
+        Ok(c) => c,
+        Err(e) => return bad(e.to_string()),
+    };
+    let solver = match desc.solver.as_str() {
+        "sph" => SolverChoice::Sph,
+        "bem" => SolverChoice::Bem,
+        other => {
+            return bad(format!(
+                "{file}: solver = {other:?}: expected \"sph\" or \"bem\""
+            ))
+        }
+    };
+    let n = threads.unwrap_or(desc.threads).max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .context("building the thread pool")?;
+    run_controlled(
+        &case,
+        solver,
+        n,
+        &pool,
+        dir,
+        Control {
+            vtk_every: desc.vtk_every,
+            checkpoint_every: desc.checkpoint_every,
+            resume: true,
+        },
+    )
+}

@@ -1,0 +1,377 @@
+//! Checkpoint and restart (`--checkpoint-every`, `nwt resume`), SIGKILL at
+//! random moments, and BEM determinism over thread counts, end to end through
+//! the binary.
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn nwt() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_nwt"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("nwt-ckpt-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn run_ok(args: &[&str], out: &Path) {
+    let st = nwt()
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .expect("runs");
+    assert!(
+        st.status.success(),
+        "nwt {args:?}: {}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+}
+
+fn spawn(args: &[&str], out: &Path) -> Child {
+    nwt()
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawns")
+}
+
+/// Every output file of a run, relative path -> bytes (checkpoints, the run
+/// description and the summary, whose wall times differ, left out).
+fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).expect("ls").flatten() {
+            let p = e.path();
+            let rel = p.strip_prefix(dir).expect("inside").display().to_string();
+            if p.is_dir() {
+                stack.push(p);
+            } else if !["checkpoint.bin", "run.json", "summary.json"].contains(&rel.as_str()) {
+                v.push((rel, std::fs::read(&p).expect("read")));
+            }
+        }
+    }
+    v.sort();
+    v
+}
+
+/// A run's output files and its summary.
+type RunRecord = (Vec<(String, Vec<u8>)>, serde_json::Value);
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("summary"))
+        .expect("json")
+}
+
+/// The simulated time of the checkpoint in `dir`, if there is a whole one.
+fn checkpoint_time(dir: &Path) -> Option<f64> {
+    let mut d = tank::checkpoint::Decoder::open(&dir.join("checkpoint.bin")).ok()?;
+    d.f64().ok()
+}
+
+/// Waits until `dir/checkpoint.bin` holds a time of at least `t_min`, then
+/// SIGKILLs the run; returns false if the run ended first.
+fn kill_after_checkpoint(child: &mut Child, dir: &Path, t_min: f64) -> bool {
+    let start = Instant::now();
+    while checkpoint_time(dir).is_none_or(|t| t < t_min) {
+        if child.try_wait().expect("wait").is_some() || start.elapsed() > Duration::from_secs(120) {
+            return false;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().expect("SIGKILL");
+    child.wait().expect("reaped");
+    true
+}
+
+/// Kills a run after its first checkpoint, resumes it, and compares every
+/// output file byte for byte with an uninterrupted run's.
+fn resume_matches_uninterrupted(name: &str, args: &[&str]) {
+    let full = scratch(&format!("{name}-full"));
+    run_ok(args, &full);
+    let cut = scratch(&format!("{name}-cut"));
+    let mut child = spawn(args, &cut);
+    assert!(
+        kill_after_checkpoint(&mut child, &cut, 0.5),
+        "the run ended before a checkpoint at t >= 0.5 s"
+    );
+    assert!(
+        !cut.join("summary.json").exists(),
+        "killed after the end: nothing to resume"
+    );
+    let rows_at_kill = std::fs::read_to_string(cut.join("energy.csv"))
+        .expect("energy")
+        .lines()
+        .count();
+    let st = nwt().arg("resume").arg(&cut).output().expect("resumes");
+    assert!(
+        st.status.success(),
+        "resume: {}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let (a, b) = (summary(&full), summary(&cut));
+    assert_eq!(a["status"], "completed");
+    assert_eq!(b["status"], "completed");
+    assert_eq!(a["steps"], b["steps"]);
+    assert_eq!(a["t_end"], b["t_end"]);
+    assert!(
+        b["resumed_at"].as_f64().is_some(),
+        "the summary says it resumed"
+    );
+    for k in [
+        "max_density_deviation",
+        "max_speed_over_c0",
+        "paddle_work_m4_s2",
+        "max_relative_volume_drift",
+        "max_energy_minus_work_m4_s2",
+    ] {
+        assert_eq!(a.get(k), b.get(k), "{k}");
+    }
+    let (fa, fb) = (outputs(&full), outputs(&cut));
+    let names: Vec<&String> = fa.iter().map(|f| &f.0).collect();
+    assert_eq!(names, fb.iter().map(|f| &f.0).collect::<Vec<_>>());
+    for ((n, x), (_, y)) in fa.iter().zip(&fb) {
+        assert!(x == y, "{name}: {n} differs after resume");
+    }
+    let rows = std::fs::read_to_string(full.join("energy.csv"))
+        .expect("energy")
+        .lines()
+        .count();
+    eprintln!(
+        "{name}: killed with {rows_at_kill} of {rows} energy rows written, resumed from t = {}; {} files identical",
+        b["resumed_at"],
+        fa.len()
+    );
+    assert!(rows_at_kill < rows, "the kill came before the end");
+    assert!(b["resumed_at"].as_f64().unwrap_or(0.0) >= 0.5);
+    assert!(fa.len() >= 4, "probes, energy and two snapshots compared");
+    let _ = std::fs::remove_dir_all(&full);
+    let _ = std::fs::remove_dir_all(&cut);
+}
+
+const SPH_ARGS: &[&str] = &[
+    "run",
+    "extreme/a_dx_half",
+    "--t-end",
+    "1.5",
+    "--threads",
+    "2",
+    "--checkpoint-every",
+    "0.2",
+    "--set",
+    "output.snapshots=[0.4,1.2]",
+];
+
+#[test]
+fn sph_resume_after_sigkill_is_bit_identical() {
+    resume_matches_uninterrupted("sph", SPH_ARGS);
+}
+
+const BEM_ARGS: &[&str] = &[
+    "run",
+    "extreme/bem_steep_breaking",
+    "--solver",
+    "bem",
+    "--t-end",
+    "1.5",
+    "--threads",
+    "2",
+    "--checkpoint-every",
+    "0.2",
+    "--set",
+    "output.snapshots=[0.4,1.2]",
+];
+
+#[test]
+fn bem_resume_after_sigkill_is_bit_identical() {
+    resume_matches_uninterrupted("bem", BEM_ARGS);
+}
+
+/// Checks that every file in `dir` is whole: summary.json and run.json parse,
+/// checkpoint.bin decodes, every CSV line has the header's number of numbers
+/// and the file ends with a newline, every .vtu/.pvd parses as XML. Returns the
+/// number of files checked.
+fn check_whole(dir: &Path) -> usize {
+    let mut n = 0;
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).expect("ls").flatten() {
+            let p = e.path();
+            let name = p.file_name().expect("name").to_string_lossy().into_owned();
+            if p.is_dir() {
+                stack.push(p);
+                continue;
+            }
+            if name.starts_with('.') && name.ends_with(".tmp") {
+                // An atomic write's temporary, never renamed: not one of the run's files.
+                continue;
+            }
+            n += 1;
+            let bytes = std::fs::read(&p).expect("read");
+            let text = || String::from_utf8(bytes.clone()).expect("utf-8");
+            if name.ends_with(".json") {
+                serde_json::from_str::<serde_json::Value>(&text())
+                    .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            } else if name == "checkpoint.bin" {
+                let mut d = tank::checkpoint::Decoder::open(&p)
+                    .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+                assert_eq!(d.solver, "sph");
+                let _ = d.u64();
+            } else if name.ends_with(".csv") {
+                let t = text();
+                assert!(t.ends_with('\n'), "{}: last line cut", p.display());
+                let mut lines = t.lines().filter(|l| !l.starts_with('#'));
+                let cols = lines.next().expect("header").split(',').count();
+                for l in lines {
+                    let f: Vec<&str> = l.split(',').collect();
+                    assert_eq!(f.len(), cols, "{}: line {l:?}", p.display());
+                    for x in f {
+                        x.parse::<f64>()
+                            .unwrap_or_else(|e| panic!("{}: {x:?}: {e}", p.display()));
+                    }
+                }
+            } else if name.ends_with(".vtu") || name.ends_with(".pvd") {
+                roxmltree::Document::parse(&text())
+                    .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            } else {
+                panic!("unexpected file {}", p.display());
+            }
+        }
+    }
+    n
+}
+
+/// SIGKILL at 10 moments spread over a run that writes checkpoints, ParaView
+/// snapshots, surface snapshots and both series: every file it left is whole, and
+/// where a checkpoint was left, `nwt resume` finishes the run with probes.csv and
+/// energy.csv identical to an uninterrupted run's.
+#[test]
+fn sigkill_at_random_moments_leaves_only_whole_files() {
+    let args: &[&str] = &[
+        "run",
+        "extreme/a_dx_half",
+        "--t-end",
+        "0.8",
+        "--threads",
+        "2",
+        "--checkpoint-every",
+        "0.05",
+        "--vtk-every",
+        "0.1",
+        "--set",
+        "output.snapshots=[0.2,0.4,0.6,0.8]",
+    ];
+    let full = scratch("kill-full");
+    let t0 = Instant::now();
+    run_ok(args, &full);
+    let wall = t0.elapsed().as_secs_f64();
+    let reference = |f: &str| std::fs::read(full.join(f)).expect("reference");
+    // Pseudo-random delays (a fixed LCG, so that a failure can be replayed) over
+    // [0, 1.1] x the uninterrupted wall time.
+    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    let (mut kills, mut resumed, mut files) = (0, 0, 0);
+    for k in 0..10 {
+        seed = seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        let frac = (seed >> 11) as f64 / (1u64 << 53) as f64;
+        let delay = Duration::from_secs_f64(1.1 * wall * frac);
+        let dir = scratch(&format!("kill-{k}"));
+        let mut child = spawn(args, &dir);
+        std::thread::sleep(delay);
+        let ended = child.try_wait().expect("wait").is_some();
+        if !ended {
+            child.kill().expect("SIGKILL");
+            kills += 1;
+        }
+        child.wait().expect("reaped");
+        if dir.exists() {
+            files += check_whole(&dir);
+        }
+        if !ended && dir.join("checkpoint.bin").exists() && !dir.join("summary.json").exists() {
+            let st = nwt().arg("resume").arg(&dir).output().expect("resumes");
+            assert!(
+                st.status.success(),
+                "kill {k} after {delay:?}: resume: {}",
+                String::from_utf8_lossy(&st.stderr)
+            );
+            for f in ["probes.csv", "energy.csv"] {
+                assert!(
+                    std::fs::read(dir.join(f)).expect("out") == reference(f),
+                    "kill {k} after {delay:?}: {f} differs from the uninterrupted run"
+                );
+            }
+            files += check_whole(&dir);
+            resumed += 1;
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    eprintln!(
+        "{kills} SIGKILLs over a {wall:.2} s run, {files} files checked whole, {resumed} runs resumed to identical series"
+    );
+    assert!(kills >= 5, "only {kills} of 10 kills landed during the run");
+    assert!(
+        resumed >= 2,
+        "only {resumed} kills left a checkpoint to resume"
+    );
+    let _ = std::fs::remove_dir_all(&full);
+}
+
+/// The BEM gives the same outputs, bit for bit, on 1, 2 and 4 threads: a boundary
+/// of over 400 nodes (assembled in parallel, solve::PARALLEL_MIN = 400) for 20 steps.
+#[test]
+fn bem_is_deterministic_over_thread_counts() {
+    let mut base: Option<RunRecord> = None;
+    for threads in ["1", "2", "4"] {
+        let dir = scratch(&format!("bem-threads-{threads}"));
+        run_ok(
+            &[
+                "run",
+                "extreme/bem_steep_breaking",
+                "--solver",
+                "bem",
+                "--resolution",
+                "100",
+                "--t-end",
+                "0.28",
+                "--set",
+                "tank.length=4",
+                "--set",
+                "bem.bottom_coarsening=1",
+                "--set",
+                "output.snapshots=[0.28]",
+                "--threads",
+                threads,
+            ],
+            &dir,
+        );
+        let s = summary(&dir);
+        assert!(
+            s["nodes"].as_u64().expect("nodes") >= 400,
+            "{} nodes: the parallel assembly is not exercised",
+            s["nodes"]
+        );
+        let files = outputs(&dir);
+        assert!(files.len() >= 3, "{files:?}");
+        match &base {
+            None => base = Some((files, s)),
+            Some((f0, s0)) => {
+                assert_eq!(s0["steps"], s["steps"]);
+                for ((n, a), (_, b)) in f0.iter().zip(&files) {
+                    assert!(a == b, "{n} differs between 1 and {threads} threads");
+                }
+                assert_eq!(
+                    s0["max_energy_minus_work_m4_s2"],
+                    s["max_energy_minus_work_m4_s2"]
+                );
+            }
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -1,0 +1,198 @@
+//! The extreme and stiff cases of `cases/extreme/` (issue 6), through
+//! `nwt report stability`, which runs each at a coarse resolution for a short
+//! time: each must complete with every output finite, the mass conserved, the
+//! density and speed within the weak-compressibility guards and the energy
+//! bounded by the work put in, or stop with the diagnosis asked for.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("nwt-extreme-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// Parses stability.csv (the last column, the quoted status, may hold commas).
+fn table(path: &Path) -> Vec<HashMap<String, String>> {
+    let text = std::fs::read_to_string(path).expect("stability.csv");
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    lines
+        .map(|l| {
+            let (head, status) = l.split_once(",\"").expect("quoted status");
+            let mut f: Vec<String> = head.split(',').map(str::to_owned).collect();
+            f.push(status.trim_end_matches('"').to_owned());
+            assert_eq!(f.len(), header.len(), "{l}");
+            header.iter().cloned().zip(f).collect()
+        })
+        .collect()
+}
+
+/// Every number in every CSV of a run is finite; returns (files, numbers) checked.
+fn all_finite(dir: &Path) -> (usize, usize) {
+    let mut files = vec![dir.join("probes.csv"), dir.join("energy.csv")];
+    if let Ok(rd) = std::fs::read_dir(dir.join("surface")) {
+        files.extend(rd.flatten().map(|e| e.path()));
+    }
+    let mut n = 0;
+    for f in &files {
+        let (_, cols) =
+            tank::output::read_csv(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        for (c, col) in cols.iter().enumerate() {
+            for (r, v) in col.iter().enumerate() {
+                assert!(v.is_finite(), "{}: row {r} column {c} is {v}", f.display());
+                n += 1;
+            }
+        }
+    }
+    (files.len(), n)
+}
+
+fn num(row: &HashMap<String, String>, k: &str) -> f64 {
+    row[k]
+        .parse()
+        .unwrap_or_else(|e| panic!("{} {k} = {:?}: {e}", row["case"], row[k]))
+}
+
+#[test]
+fn extreme_cases_complete_or_stop_with_a_diagnosis() {
+    let out = scratch("stability");
+    let t0 = std::time::Instant::now();
+    let st = Command::new(env!("CARGO_BIN_EXE_nwt"))
+        .args(["report", "stability", "--threads", "2", "--out"])
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    eprintln!("nwt report stability: {:.1} s", t0.elapsed().as_secs_f64());
+    assert!(out.join("README.md").is_file());
+    let rows = table(&out.join("stability.csv"));
+    let slugs: Vec<String> = rows
+        .iter()
+        .map(|r| {
+            let f = r["file"]
+                .trim_start_matches("extreme/")
+                .trim_end_matches(".toml");
+            if r["solver"] == "bem" && f == "dw_04_breaking" {
+                "dw_04_breaking_bem".to_owned()
+            } else {
+                f.to_owned()
+            }
+        })
+        .collect();
+    assert_eq!(rows.len(), 9, "{slugs:?}");
+    for (row, slug) in rows.iter().zip(&slugs) {
+        let status = &row["status"];
+        let dir = out.join("runs").join(slug);
+        // No NaN anywhere (a guard stops before a NaN is written).
+        let (files, numbers) = all_finite(&dir);
+        let summary: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join("summary.json")).expect("summary"),
+        )
+        .expect("json");
+        assert_eq!(&summary["status"], status.as_str());
+        let t = num(row, "time_reached");
+        eprintln!("{slug}: {status} ({files} files, {numbers} numbers finite)");
+        // The last energy row is at or before the time reached, within one output interval.
+        let (_, e) = tank::output::read_csv(&dir.join("energy.csv")).expect("energy");
+        let t_last = *e[0].last().expect("rows");
+        assert!(
+            t_last <= t + 1e-9,
+            "{slug}: energy row at {t_last} after the stop {t}"
+        );
+        if row["solver"] == "sph" {
+            // Fixed particle masses: the mass can only change if particles are lost.
+            assert!(num(row, "mass_or_volume_drift").abs() < 1e-12, "{slug}");
+            // Completed or stopped by another guard, the density and speed stayed
+            // within the weak-compressibility guards (0.05 + gH/c0^2, c0/3).
+            let c0_factor = if slug == "c0_40" { 40.0 } else { 10.0 };
+            assert!(
+                num(row, "max_density_deviation") <= 0.05 + 1.0 / (c0_factor * c0_factor),
+                "{slug}"
+            );
+            assert!(num(row, "max_speed_over_c0") <= 1.0 / 3.0, "{slug}");
+            // Energy bounded by the work put in: E(t) - E(0) - W(t) may exceed zero
+            // by the still tank's own relaxation (measured by the control run with
+            // the paddle at rest) plus 5% of the largest |W| (the ghost forces'
+            // work at H/dx 4-14 is resolved to a few % of the hydrostatic part).
+            let excess = num(row, "energy_above_work");
+            let still = num(row, "still_energy_rise");
+            let scale = num(row, "work_scale");
+            assert!(scale > 0.0, "{slug}: no work measured");
+            assert!(
+                excess <= still + 0.05 * scale,
+                "{slug}: E - E0 - W reached {excess:.3e}, more than the still-tank rise {still:.3e} + 5% of |W| {scale:.3e}"
+            );
+        } else {
+            assert!(
+                num(row, "mass_or_volume_drift") < 1e-3,
+                "{slug}: volume drift"
+            );
+        }
+        let overturn_x = || -> f64 {
+            status["stopped: overturning at x/H = ".len()..]
+                .split(',')
+                .next()
+                .expect("x")
+                .parse()
+                .expect("number")
+        };
+        match slug.as_str() {
+            // The SPH's wave crest at the paddle pushes surface particles behind
+            // the plate's face (the paddle guard has no tolerance): a guarded stop.
+            "dw_04_breaking" | "flap_hinge_half_large_angle" => {
+                assert!(
+                    status.starts_with("stopped: unstable at t = ")
+                        && status.contains("inside the paddle or behind it"),
+                    "{slug}: {status}"
+                );
+                assert!(t > 0.5, "{slug}: stopped at {t} s");
+            }
+            // The BEM overturns DW_04's near-paddle crest (BENCHMARKS.md: x/H = 1.87,
+            // t sqrt(g/H) = 10.13 at 40 nodes per wavelength in the 20.8 H tank).
+            "dw_04_breaking_bem" => {
+                assert!(
+                    status.starts_with("stopped: overturning at x/H = "),
+                    "{status}"
+                );
+                let x = overturn_x();
+                assert!((1.5..2.2).contains(&x), "overturning at x/H = {x}");
+                let tnd = num(row, "t_nd_reached");
+                assert!((9.5..10.7).contains(&tnd), "t sqrt(g/H) = {tnd}");
+            }
+            // 147% of the Stokes limit: overturns, nearer the paddle and earlier
+            // than DW_04 (98%).
+            "bem_steep_breaking" => {
+                assert!(
+                    status.starts_with("stopped: overturning at x/H = "),
+                    "{status}"
+                );
+                let x = overturn_x();
+                assert!((0.8..1.8).contains(&x), "overturning at x/H = {x}");
+                let tnd = num(row, "t_nd_reached");
+                assert!(tnd < 10.0, "t sqrt(g/H) = {tnd}");
+            }
+            _ => {
+                assert_eq!(status, "completed", "{slug}");
+                assert_eq!(row["outcome"], "completed");
+                let asked = num(row, "t_end_requested");
+                assert!(
+                    (t - asked).abs() < num(row, "t_end_requested") * 0.02,
+                    "{slug}: {t} of {asked} s"
+                );
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
