@@ -375,3 +375,69 @@ fn bem_is_deterministic_over_thread_counts() {
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
+
+/// Ctrl-C (SIGINT) stops the run with a final checkpoint, status "stopped:
+/// interrupted" and exit status 130; `nwt resume` then finishes it with outputs
+/// identical to an uninterrupted run's.
+#[test]
+fn sigint_writes_a_final_checkpoint_and_resumes_identically() {
+    let args: &[&str] = &[
+        "run",
+        "extreme/a_dx_half",
+        "--t-end",
+        "1.0",
+        "--threads",
+        "2",
+        "--set",
+        "output.snapshots=[0.8]",
+    ];
+    let full = scratch("sigint-full");
+    run_ok(args, &full);
+    let cut = scratch("sigint-cut");
+    let mut child = spawn(args, &cut);
+    let start = Instant::now();
+    // Wait for a few output rows (the handler is installed before the first step).
+    while std::fs::read_to_string(cut.join("energy.csv"))
+        .map(|t| t.lines().count())
+        .unwrap_or(0)
+        < 6
+    {
+        assert!(child.try_wait().expect("wait").is_none(), "ended too soon");
+        assert!(start.elapsed() < Duration::from_secs(120));
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let st = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill -INT");
+    assert!(st.success());
+    let code = child.wait().expect("reaped").code();
+    assert_eq!(code, Some(130), "exit status after SIGINT");
+    let s = summary(&cut);
+    assert_eq!(s["status"], "stopped: interrupted");
+    let t_stop = s["t_end"].as_f64().expect("t_end");
+    assert!(t_stop < 1.0, "stopped at {t_stop} s, before the end");
+    assert_eq!(
+        checkpoint_time(&cut),
+        Some(t_stop),
+        "the final checkpoint is at the stop"
+    );
+    let st = nwt().arg("resume").arg(&cut).output().expect("resumes");
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    assert_eq!(summary(&cut)["status"], "completed");
+    let (fa, fb) = (outputs(&full), outputs(&cut));
+    assert_eq!(fa.len(), fb.len());
+    for ((n, x), (_, y)) in fa.iter().zip(&fb) {
+        assert!(x == y, "{n} differs after the interrupted run was resumed");
+    }
+    eprintln!(
+        "SIGINT at t = {t_stop} s; resumed; {} files identical",
+        fa.len()
+    );
+    let _ = std::fs::remove_dir_all(&full);
+    let _ = std::fs::remove_dir_all(&cut);
+}
