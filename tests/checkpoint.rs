@@ -128,6 +128,10 @@ fn resume_matches_uninterrupted(name: &str, args: &[&str]) {
         "max_density_deviation",
         "max_speed_over_c0",
         "paddle_work_m4_s2",
+        "max_energy_above_work_m4_s2",
+        "max_abs_paddle_work_m4_s2",
+        "mass_drift",
+        "energy_change",
         "max_relative_volume_drift",
         "max_energy_minus_work_m4_s2",
     ] {
@@ -428,7 +432,17 @@ fn sigint_writes_a_final_checkpoint_and_resumes_identically() {
         "{}",
         String::from_utf8_lossy(&st.stderr)
     );
-    assert_eq!(summary(&cut)["status"], "completed");
+    let (a, b) = (summary(&full), summary(&cut));
+    assert_eq!(b["status"], "completed");
+    for k in [
+        "steps",
+        "max_density_deviation",
+        "max_speed_over_c0",
+        "paddle_work_m4_s2",
+        "max_energy_above_work_m4_s2",
+    ] {
+        assert_eq!(a.get(k), b.get(k), "{k}");
+    }
     let (fa, fb) = (outputs(&full), outputs(&cut));
     assert_eq!(fa.len(), fb.len());
     for ((n, x), (_, y)) in fa.iter().zip(&fb) {

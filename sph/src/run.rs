@@ -54,6 +54,9 @@ struct Progress {
     max_abs_work: Real,
     step_time: Real,
     wall_before: Real,
+    /// The energy at the last output, waiting for the work up to that time (known
+    /// after the next step's first stage).
+    pending_energy: Option<Real>,
     resumed_at: Option<Real>,
 }
 
@@ -80,6 +83,7 @@ impl Progress {
         ] {
             e.f64(v);
         }
+        e.opt_f64(self.pending_energy);
     }
     fn read(d: &mut Decoder) -> Result<Self, CheckpointError> {
         let mut p = Self {
@@ -102,6 +106,7 @@ impl Progress {
         p.max_abs_work = d.f64()?;
         p.step_time = d.f64()?;
         p.wall_before = d.f64()?;
+        p.pending_energy = d.opt_f64()?;
         Ok(p)
     }
 }
@@ -175,9 +180,6 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     snapshots.sort_by(Real::total_cmp);
     let eps_t = 1e-9 * solver.dt;
     let mut status = "completed".to_owned();
-    // The energy at the last output, waiting for the work up to that time (known
-    // after the next step's first stage).
-    let mut pending_energy: Option<Real> = None;
     loop {
         let t = solver.t;
         if let Some(every) = opts.vtk_every.filter(|&e| e > 0.0) {
@@ -188,7 +190,7 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         }
         if t >= pr.next_output - eps_t {
             let total = write_outputs(&solver, &case, &mut probes, &mut energy)?;
-            pending_energy = Some(total);
+            pr.pending_energy = Some(total);
             pr.next_output += interval;
         }
         while (pr.next_snapshot as usize) < snapshots.len()
@@ -229,7 +231,7 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         let s0 = Instant::now();
         solver.step();
         pr.step_time += s0.elapsed().as_secs_f64();
-        if let (Some(e), Some(_)) = (pending_energy.take(), solver.paddle) {
+        if let (Some(e), Some(_)) = (pr.pending_energy.take(), solver.paddle) {
             pr.max_excess = pr.max_excess.max(e - pr.e0 - solver.work);
         }
         pr.max_abs_work = pr.max_abs_work.max(solver.work.abs());
