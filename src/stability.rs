@@ -140,7 +140,8 @@ pub fn load_case(run: &ExtremeRun) -> Result<Case> {
         Case::load(&path, &set).with_context(|| format!("loading {}", path.display()))?;
     if let Some(t) = run.t_end {
         case.output.t_end = t;
-        case.output.snapshots.retain(|&s| s <= t);
+        // Free-surface snapshots at half the time and at the end (checked for NaN).
+        case.output.snapshots = vec![0.5 * t, t];
         case.validate(&path.display().to_string())?;
     }
     Ok(case)
@@ -156,6 +157,9 @@ pub fn run_all(runs: &Path, pool: &rayon::ThreadPool, threads: usize) -> Result<
             std::fs::remove_dir_all(&dir).with_context(|| format!("removing {}", dir.display()))?;
         }
         std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        // The case as run, for checks of the outputs (tests/extreme.rs).
+        let text = toml::to_string(&case).context("writing the case as TOML")?;
+        write_atomic(&dir.join("case.toml"), text.as_bytes())?;
         let start = Instant::now();
         let summary = match run.solver {
             "bem" => {
@@ -171,8 +175,11 @@ pub fn run_all(runs: &Path, pool: &rayon::ThreadPool, threads: usize) -> Result<
                 }
             }
             _ => {
+                // Particle snapshots at 0, 1/4, 1/2, 3/4 and 1 of t_end, so that the
+                // particles' places can be checked against the walls.
                 let opts = sph::run::RunOptions {
                     threads,
+                    vtk_every: Some(0.25 * case.output.t_end),
                     ..Default::default()
                 };
                 pool.install(|| sph::run::run_case(&case, &opts, &dir))

@@ -55,6 +55,68 @@ fn all_finite(dir: &Path) -> (usize, usize) {
     (files.len(), n)
 }
 
+/// The positions (x, y) of a `.vtu` written by tank::vtk (binary, UInt64 headers).
+fn vtu_positions(path: &Path) -> Vec<(f64, f64)> {
+    use base64::Engine as _;
+    let text = std::fs::read_to_string(path).expect("vtu");
+    let doc = roxmltree::Document::parse(&text).expect("xml");
+    let node = doc
+        .descendants()
+        .find(|n| n.attribute("Name") == Some("position"))
+        .expect("position array");
+    let bytes = base64::engine::general_purpose::STANDARD
+        .decode(node.text().expect("data").trim())
+        .expect("base64");
+    let v: Vec<f64> = bytes[8..]
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
+        .collect();
+    v.chunks_exact(3).map(|p| (p[0], p[1])).collect()
+}
+
+/// Every particle of every snapshot of an SPH run lies inside the tank: above
+/// the bottom, below the top of the walls, before the end wall, and in front of
+/// the paddle's face at the snapshot's time (sph::solver::depth_behind_paddle,
+/// in the paddle's frame). Returns (snapshots, particle places) checked.
+fn particles_inside(dir: &Path, particles: usize) -> (usize, usize) {
+    let case = tank::Case::parse(
+        &std::fs::read_to_string(dir.join("case.toml")).expect("case.toml"),
+        "case.toml",
+        &[],
+    )
+    .expect("case");
+    let (h, g, l) = (case.depth(), case.gravity(), case.tank.length);
+    let top = case.tank.freeboard();
+    let spec = case.wavemaker.as_ref().expect("a wave maker");
+    let wm = tank::wavemaker::Wavemaker::new(spec, h, g);
+    let paddle = sph::solver::Paddle {
+        body: 0,
+        hinge_y: -h + wm.hinge_height().unwrap_or(0.0),
+    };
+    let pvd = std::fs::read_to_string(dir.join("particles.pvd")).expect("pvd");
+    let doc = roxmltree::Document::parse(&pvd).expect("pvd xml");
+    let (mut snaps, mut places) = (0, 0);
+    for ds in doc.descendants().filter(|n| n.has_tag_name("DataSet")) {
+        let t: f64 = ds.attribute("timestep").expect("t").parse().expect("t");
+        let file = dir.join(ds.attribute("file").expect("file"));
+        let m = wm.motion(t);
+        let pts = vtu_positions(&file);
+        assert_eq!(pts.len(), particles, "{}", file.display());
+        for &(x, y) in &pts {
+            let r = tank::Vec2::new(x, y);
+            let behind = sph::solver::depth_behind_paddle(&paddle, &m, r);
+            assert!(
+                x.is_finite() && y.is_finite() && y > -h && y < top && x < l && behind <= 0.0,
+                "{}: particle at ({x}, {y}) at t = {t}: outside the tank or {behind} m behind the paddle",
+                file.display()
+            );
+            places += 1;
+        }
+        snaps += 1;
+    }
+    (snaps, places)
+}
+
 fn num(row: &HashMap<String, String>, k: &str) -> f64 {
     row[k]
         .parse()
@@ -112,6 +174,9 @@ fn extreme_cases_complete_or_stop_with_a_diagnosis() {
             "{slug}: energy row at {t_last} after the stop {t}"
         );
         if row["solver"] == "sph" {
+            let (snaps, places) = particles_inside(&dir, num(row, "particles_or_nodes") as usize);
+            eprintln!("{slug}: {places} particle places in {snaps} snapshots inside the tank");
+            assert!(snaps >= 2, "{slug}: {snaps} particle snapshots");
             // Fixed particle masses: the mass can only change if particles are lost.
             assert!(num(row, "mass_or_volume_drift").abs() < 1e-12, "{slug}");
             // Completed or stopped by another guard, the density and speed stayed

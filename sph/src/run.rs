@@ -392,7 +392,19 @@ fn write_vtk(s: &mut Solver, dir: &Path, entries: &mut Vec<(Real, String)>) -> s
 fn write_snapshot(s: &Solver, dir: &Path, t: Real) -> std::io::Result<()> {
     let field = ProbeField::new(&s.state.r, &s.state.rho, &s.eval.mass, s.eval.kernel, s.dx);
     let n = (s.length / s.dx).round() as usize;
-    let xs: Vec<Real> = (0..n).map(|i| (i as Real + 0.5) * s.dx).collect();
+    // Points of the still water level that the paddle covers now are left out
+    // (there is no water there to give an elevation).
+    let paddle = s
+        .paddle
+        .map(|p| (p, s.eval.ghosts.bodies[p.body as usize].motion.at(s.t)));
+    let xs: Vec<Real> = (0..n)
+        .map(|i| (i as Real + 0.5) * s.dx)
+        .filter(|&x| {
+            paddle.is_none_or(|(p, m)| {
+                crate::solver::depth_behind_paddle(&p, &m, tank::math::Vec2::new(x, 0.0)) <= 0.0
+            })
+        })
+        .collect();
     let eta: Vec<Real> = xs
         .iter()
         .map(|&x| field.elevation(x).unwrap_or(Real::NAN))
