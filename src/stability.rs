@@ -294,7 +294,8 @@ pub fn write_tables(rows: &[Row], out: &Path, total_wall: Real, threads: usize) 
          system). `tests/extreme.rs` asserts these outcomes.\n",
         rows.len()
     );
-    let _ = writeln!(md, "Density deviation is max |rho - rho0|/rho0 over all particles and steps; speed is max |u|/c0. \
+    let _ = writeln!(md, "Density deviation is max |rho - rho0|/rho0 over all particles and steps, the hydrostatic part \
+        included (g H/c0^2 = 0.01 at the bottom for c0 = 10 sqrt(gH), 6.3e-4 for 40 sqrt(gH)); speed is max |u|/c0. \
         Drift: SPH relative mass drift, BEM largest relative volume drift. Energy above work: SPH the largest \
         E(t) - E(0) - W(t) (work W of the paddle's ghost forces; <= 0 means bounded), BEM the largest \
         |E - E0 - W|; work scale: SPH the largest |W(t)|; still-tank rise: the largest E(t) - E(0) of the same tank with the paddle at rest \
