@@ -276,18 +276,39 @@ fn sigkill_at_random_moments_leaves_only_whole_files() {
     run_ok(args, &full);
     let wall = t0.elapsed().as_secs_f64();
     let reference = |f: &str| std::fs::read(full.join(f)).expect("reference");
-    // Pseudo-random delays (a fixed LCG, so that a failure can be replayed) over
-    // [0, 1.1] x the uninterrupted wall time.
+    let rows = std::fs::read_to_string(full.join("energy.csv"))
+        .expect("energy")
+        .lines()
+        .count();
+    // Pseudo-random moments (a fixed LCG, so that a failure can be replayed), in
+    // terms of the run's progress so that the machine's load does not matter:
+    // kill 0 right after the spawn, the others once energy.csv has a random number
+    // of its lines, plus a random 0-20 ms.
     let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    let lines = |dir: &Path| {
+        std::fs::read_to_string(dir.join("energy.csv"))
+            .map(|t| t.lines().count())
+            .unwrap_or(0)
+    };
     let (mut kills, mut resumed, mut files) = (0, 0, 0);
     for k in 0..10 {
         seed = seed
             .wrapping_mul(6_364_136_223_846_793_005)
             .wrapping_add(1_442_695_040_888_963_407);
         let frac = (seed >> 11) as f64 / (1u64 << 53) as f64;
-        let delay = Duration::from_secs_f64(1.1 * wall * frac);
+        let target = if k == 0 {
+            0
+        } else {
+            1 + (frac * (rows - 1) as f64) as usize
+        };
+        let delay = Duration::from_secs_f64(0.02 * frac);
         let dir = scratch(&format!("kill-{k}"));
         let mut child = spawn(args, &dir);
+        let start = Instant::now();
+        while lines(&dir) < target && child.try_wait().expect("wait").is_none() {
+            assert!(start.elapsed() < Duration::from_secs(120));
+            std::thread::sleep(Duration::from_millis(1));
+        }
         std::thread::sleep(delay);
         let ended = child.try_wait().expect("wait").is_some();
         if !ended {
@@ -302,13 +323,13 @@ fn sigkill_at_random_moments_leaves_only_whole_files() {
             let st = nwt().arg("resume").arg(&dir).output().expect("resumes");
             assert!(
                 st.status.success(),
-                "kill {k} after {delay:?}: resume: {}",
+                "kill {k} at {target} lines + {delay:?}: resume: {}",
                 String::from_utf8_lossy(&st.stderr)
             );
             for f in ["probes.csv", "energy.csv"] {
                 assert!(
                     std::fs::read(dir.join(f)).expect("out") == reference(f),
-                    "kill {k} after {delay:?}: {f} differs from the uninterrupted run"
+                    "kill {k} at {target} lines + {delay:?}: {f} differs from the uninterrupted run"
                 );
             }
             files += check_whole(&dir);
@@ -319,9 +340,9 @@ fn sigkill_at_random_moments_leaves_only_whole_files() {
     eprintln!(
         "{kills} SIGKILLs over a {wall:.2} s run, {files} files checked whole, {resumed} runs resumed to identical series"
     );
-    assert!(kills >= 5, "only {kills} of 10 kills landed during the run");
+    assert!(kills >= 8, "only {kills} of 10 kills landed during the run");
     assert!(
-        resumed >= 2,
+        resumed >= 5,
         "only {resumed} kills left a checkpoint to resume"
     );
     let _ = std::fs::remove_dir_all(&full);
