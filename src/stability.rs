@@ -114,7 +114,7 @@ pub struct Row {
     pub run: ExtremeRun,
     /// The summary the run wrote.
     pub summary: Summary,
-    /// SPH with a wave maker: the largest rise E(t) - E(0) of the same tank with
+    /// SPH with a wave maker where E - E0 - W went above zero: the largest rise E(t) - E(0) of the same tank with
     /// the paddle at rest (stroke 0) over the same time, the energy that the
     /// lattice's own relaxation releases or takes (m^4/s^2 per unit density).
     pub still_rise: Option<Real>,
@@ -186,7 +186,13 @@ pub fn run_all(runs: &Path, pool: &rayon::ThreadPool, threads: usize) -> Result<
                     .with_context(|| format!("running {}", run.slug))?
             }
         };
-        let still_rise = if run.solver == "sph" && case.wavemaker.is_some() {
+        // The control is needed only where E - E0 - W went above zero.
+        let above = summary
+            .extra
+            .get("max_energy_above_work_m4_s2")
+            .and_then(|v| v.as_f64())
+            .is_some_and(|e| e > 0.0);
+        let still_rise = if run.solver == "sph" && above {
             Some(still_control(
                 &case,
                 &summary,
@@ -299,7 +305,7 @@ pub fn write_tables(rows: &[Row], out: &Path, total_wall: Real, threads: usize) 
         Drift: SPH relative mass drift, BEM largest relative volume drift. Energy above work: SPH the largest \
         E(t) - E(0) - W(t) (work W of the paddle's ghost forces; <= 0 means bounded), BEM the largest \
         |E - E0 - W|; work scale: SPH the largest |W(t)|; still-tank rise: the largest E(t) - E(0) of the same tank with the paddle at rest \
-        over the same time (the lattice's own relaxation, which the bound must allow: in a 360 H tank a rise \
+        over the same time, run only where E - E0 - W went above zero (the lattice's own relaxation, which the bound must allow: in a 360 H tank a rise \
         of all particles by 0.3 mm is 1 m^4/s^2).\n");
     let _ = writeln!(md, "| case | solver | resolution | t_end asked (s) | outcome | time reached (s) | t sqrt(g/H) | max density deviation | max speed / c0 | drift | energy above work | work scale | still-tank rise | steps | particles / nodes | wall (s) |");
     let _ = writeln!(

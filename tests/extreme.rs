@@ -192,7 +192,16 @@ fn extreme_cases_complete_or_stop_with_a_diagnosis() {
             // the paddle at rest) plus 5% of the largest |W| (the ghost forces'
             // work at H/dx 4-14 is resolved to a few % of the hydrostatic part).
             let excess = num(row, "energy_above_work");
-            let still = num(row, "still_energy_rise");
+            // "-": no control was run, E - E0 - W never went above zero.
+            let still = if row["still_energy_rise"] == "-" {
+                assert!(
+                    excess <= 0.0,
+                    "{slug}: no control run for an excess {excess}"
+                );
+                0.0
+            } else {
+                num(row, "still_energy_rise")
+            };
             let scale = num(row, "work_scale");
             assert!(scale > 0.0, "{slug}: no work measured");
             assert!(
