@@ -74,6 +74,17 @@ enum Command {
         /// With --vtk-every (SPH): also the ghost particles (vtk/ghosts_*.vtu, ghosts.pvd).
         #[arg(long, requires = "vtk_every")]
         vtk_ghosts: bool,
+        /// Write the full solver state to checkpoint.bin every T seconds of simulated time (see `nwt resume`).
+        #[arg(long, value_name = "T")]
+        checkpoint_every: Option<f64>,
+    },
+    /// Continue a run that was killed or interrupted from its last checkpoint (DIR/checkpoint.bin).
+    Resume {
+        /// The run's output directory.
+        dir: PathBuf,
+        /// Threads (default: those of the original run).
+        #[arg(long)]
+        threads: Option<usize>,
     },
     /// Validate a case and print what a run would do, running nothing.
     Check {
@@ -208,6 +219,8 @@ pub enum ReportKind {
     StandingWave,
     /// The 26 regular-wave cases of Tables 1-4, SPH against BEM, at --scale times the paper's H/dx.
     Table,
+    /// The extreme and stiff cases of cases/extreme/, coarse and short: how each ended (Markdown + CSV).
+    Stability,
 }
 
 /// The folder of the bundled cases.
@@ -288,7 +301,9 @@ pub fn main() -> ExitCode {
 }
 
 /// The files a run writes; `--force` removes these and only these.
-const RUN_OUTPUTS: [&str; 9] = [
+const RUN_OUTPUTS: [&str; 11] = [
+    "checkpoint.bin",
+    "run.json",
     "summary.json",
     "probes.csv",
     "energy.csv",
@@ -339,12 +354,20 @@ fn run(cli: Cli) -> Result<ExitCode> {
             force,
             vtk_every,
             vtk_ghosts,
+            checkpoint_every,
         } => {
             let case =
                 match load(&case, &set, resolution, solver).and_then(|c| with_t_end(c, t_end)) {
                     Ok(c) => c,
                     Err(e) => return Ok(bad_input(e)),
                 };
+            if let Some(c) = checkpoint_every {
+                if !(c.is_finite() && c > 0.0) {
+                    return Ok(bad_input(format!(
+                        "--checkpoint-every {c}: must be a positive number of seconds"
+                    )));
+                }
+            }
             if let Err(e) = check_out_dir(&out, force) {
                 return Ok(bad_input(e));
             }
@@ -379,19 +402,16 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     )));
                 }
             }
-            crate::report::run_one(
-                &case,
-                solver,
-                n,
-                &pool,
-                &out,
-                crate::report::VtkOptions {
-                    every: vtk_every,
-                    ghosts: vtk_ghosts,
-                },
-                true,
-            )
+            let ctl = crate::resume::Control {
+                vtk_every,
+                vtk_ghosts,
+                checkpoint_every,
+                resume: false,
+                verbose: true,
+            };
+            crate::resume::run_controlled(&case, solver, n, &pool, &out, ctl)
         }
+        Command::Resume { dir, threads } => crate::resume::resume(&dir, threads),
         Command::Check {
             case,
             solver,
@@ -468,6 +488,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
                         &pool,
                         n,
                     )?;
+                }
+                ReportKind::Stability => {
+                    let out = out.unwrap_or_else(|| PathBuf::from("reports/stability"));
+                    crate::stability::report(&out, &pool, n)?;
                 }
             }
             Ok(ExitCode::SUCCESS)

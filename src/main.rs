@@ -4,6 +4,8 @@ mod cli;
 mod compare;
 mod plot;
 mod report;
+mod resume;
+mod stability;
 mod sweep;
 
 fn main() -> std::process::ExitCode {

@@ -3,7 +3,6 @@
 
 use std::fmt::Write as _;
 use std::path::Path;
-use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -12,7 +11,7 @@ use tank::math::{Real, PI};
 use tank::output::{read_csv, write_atomic, Summary};
 use tank::theory;
 
-use crate::cli::{SolverChoice, EXIT_UNSTABLE};
+use crate::cli::SolverChoice;
 use crate::plot::{line_figure, Series};
 
 /// The bundled cases: (name relative to cases/, description).
@@ -101,87 +100,8 @@ pub fn describe(case: &Case, solver: SolverChoice) -> String {
     s
 }
 
-/// ParaView output of a run: `--vtk-every` and `--vtk-ghosts`.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct VtkOptions {
-    /// Interval (s) of the snapshots; None for none.
-    pub every: Option<Real>,
-    /// The SPH's ghost particles too.
-    pub ghosts: bool,
-}
-
-/// Runs one case with the chosen solver into `out` (which exists), with a
-/// progress bar on a terminal, and prints the closing paragraph.
-pub fn run_one(
-    case: &Case,
-    solver: SolverChoice,
-    threads: usize,
-    pool: &rayon::ThreadPool,
-    out: &Path,
-    vtk: VtkOptions,
-    verbose: bool,
-) -> Result<ExitCode> {
-    let VtkOptions {
-        every: vtk_every,
-        ghosts: vtk_ghosts,
-    } = vtk;
-    let bar = indicatif::ProgressBar::new(1000);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% t = {msg} ETA {eta}",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    let t_end = case.output.t_end;
-    let b = bar.clone();
-    let progress: Box<dyn Fn(f64) + Send + Sync> = Box::new(move |t| {
-        b.set_position((1000.0 * t / t_end) as u64);
-        b.set_message(format!("{t:.3} s"));
-    });
-    let summary = match solver {
-        SolverChoice::Sph => {
-            let opts = sph::run::RunOptions {
-                threads,
-                progress: Some(progress),
-                vtk_every,
-                vtk_ghosts,
-                ..Default::default()
-            };
-            let r = pool.install(|| sph::run::run_case(case, &opts, out));
-            bar.finish_and_clear();
-            r.with_context(|| format!("running {} with the SPH", case.name))?
-        }
-        SolverChoice::Bem => {
-            let opts = bem::RunOptions {
-                threads,
-                progress: Some(progress),
-                vtk_every,
-                ..Default::default()
-            };
-            let r = pool.install(|| bem::run_case(case, &opts, out));
-            bar.finish_and_clear();
-            // A failure has written summary.json with "stopped: <error>" already.
-            r.with_context(|| {
-                format!(
-                    "running {} with the BEM (outputs up to the failure are in {})",
-                    case.name,
-                    out.display()
-                )
-            })?
-        }
-        SolverChoice::Coupled => anyhow::bail!("--solver coupled is not built yet (issue 5)"),
-    };
-    if verbose {
-        println!("{}", closing_paragraph(&summary, out));
-    }
-    if summary.status.starts_with("stopped") && summary.status.contains("unstable") {
-        eprintln!("error: {}", summary.status);
-        return Ok(ExitCode::from(EXIT_UNSTABLE));
-    }
-    Ok(ExitCode::SUCCESS)
-}
-
-fn closing_paragraph(s: &Summary, out: &Path) -> String {
+/// The closing paragraph of a run: wall time, steps, cost, drifts, where the outputs are.
+pub(crate) fn closing_paragraph(s: &Summary, out: &Path) -> String {
     let get = |k: &str| s.extra.get(k).and_then(|v| v.as_f64()).unwrap_or(Real::NAN);
     let what = match (s.particles, s.nodes) {
         (Some(p), _) => format!("{p} particles"),

@@ -187,14 +187,13 @@ pub fn run_sweep(
         }
         std::fs::create_dir_all(&dir)?;
         eprintln!("  {name} ...");
-        let r = crate::report::run_one(
+        let r = crate::resume::run_controlled(
             case,
             plan.solver,
             threads,
             pool,
             &dir,
-            Default::default(),
-            false,
+            crate::resume::Control::default(),
         );
         if let Err(e) = &r {
             eprintln!("  {name}: {e:#}");
