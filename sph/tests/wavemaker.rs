@@ -349,3 +349,36 @@ fn identical_results_for_one_and_two_threads_with_a_paddle() {
         assert!(a == b, "{kind}: states differ between 1 and 2 threads");
     }
 }
+
+/// IW_06's flap, the largest flap stroke of the tables (S/H = 0.4, hinge at the
+/// bottom, lambda/H = 6, tau sqrt(g/H) = 3), H/dx = 10, through the ramp and one and a
+/// half periods at full stroke: the guards hold after every step, and the paddle's
+/// contact correction is never needed (no particle ever slips behind the face).
+#[test]
+fn flap_at_iw06_largest_stroke_never_leaks() {
+    let ts = (1.0 / G).sqrt();
+    let t_end = (3.0 + 1.5 * 6.953) * ts;
+    let c = wavemaker_case(
+        "flap",
+        &format!(
+            "stroke = 0.4\nhinge_height = 0.0\nwavelength = 6.0\nramp = {}",
+            3.0 * ts
+        ),
+        8.0,
+        10,
+        t_end,
+    );
+    let s = run_checked(&c, t_end, |_| {});
+    eprintln!(
+        "IW_06 flap: {} steps, contact corrections {}, deepest slip {:.3} dx",
+        s.steps,
+        s.contact.count,
+        s.contact.deepest / s.dx
+    );
+    assert_eq!(
+        s.contact.count,
+        0,
+        "deepest slip {:.3} dx",
+        s.contact.deepest / s.dx
+    );
+}
