@@ -277,7 +277,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 SolverChoice::Sph if case.sph.is_none() => {
                     Some("the case has no [sph] section: add one to run it with --solver sph")
                 }
-                SolverChoice::Coupled => Some("the coupled solver is not built yet (issue 5)"),
+                SolverChoice::Coupled if case.coupling.is_none() => Some(
+                    "the case has no [coupling] table (x_c, overlap, beach_length): it cannot be run coupled",
+                ),
+                SolverChoice::Coupled if case.sph.is_none() => {
+                    Some("the case has no [sph] section: the coupled near field needs one")
+                }
                 _ => None,
             };
             if let Some(why) = scene_error {

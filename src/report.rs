@@ -154,7 +154,16 @@ pub fn run_one(
                 )
             })?
         }
-        SolverChoice::Coupled => anyhow::bail!("--solver coupled is not built yet (issue 5)"),
+        SolverChoice::Coupled => {
+            let opts = coupling::RunOptions {
+                threads,
+                progress: Some(progress),
+                ..Default::default()
+            };
+            let r = pool.install(|| coupling::run_case(case, &opts, out));
+            bar.finish_and_clear();
+            r.with_context(|| format!("running {} coupled (BEM + SPH)", case.name))?
+        }
     };
     if verbose {
         println!("{}", closing_paragraph(&summary, out));

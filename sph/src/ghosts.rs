@@ -18,6 +18,8 @@ pub enum BodyMotion {
     Fixed,
     /// A wave maker (piston or flap) following its law.
     Wavemaker(Wavemaker),
+    /// A piston whose law is set from outside, piece by piece (the moving wall of the coupling).
+    Track(PistonTrack),
 }
 
 impl BodyMotion {
@@ -26,6 +28,48 @@ impl BodyMotion {
         match self {
             Self::Fixed => RigidMotion::fixed(),
             Self::Wavemaker(w) => w.motion(t),
+            Self::Track(p) => p.motion(t),
+        }
+    }
+}
+
+/// One piece of a piston's law with constant acceleration:
+/// x(t) = x0 + u0 (t - t0) + a (t - t0)^2 / 2, a horizontal translation of the body
+/// from its rest position.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PistonTrack {
+    /// Start of the piece (s).
+    pub t0: Real,
+    /// Displacement at t0 (m).
+    pub x0: Real,
+    /// Velocity at t0 (m/s).
+    pub u0: Real,
+    /// Acceleration over the piece (m/s^2).
+    pub a: Real,
+}
+
+impl PistonTrack {
+    /// Displacement (m), velocity (m/s) and acceleration (m/s^2) at time t.
+    pub fn at(&self, t: Real) -> (Real, Real, Real) {
+        let s = t - self.t0;
+        (
+            self.x0 + self.u0 * s + 0.5 * self.a * s * s,
+            self.u0 + self.a * s,
+            self.a,
+        )
+    }
+
+    /// The rigid motion at time t.
+    pub fn motion(&self, t: Real) -> RigidMotion {
+        let (x, u, a) = self.at(t);
+        RigidMotion {
+            pivot: Vec2::new(x, 0.0),
+            pivot_rest: Vec2::zeros(),
+            velocity: Vec2::new(u, 0.0),
+            acceleration: Vec2::new(a, 0.0),
+            angle: 0.0,
+            omega: 0.0,
+            alpha: 0.0,
         }
     }
 }

@@ -35,8 +35,54 @@ pub struct Case {
     /// Parameters of the BEM-MEL solver, if the case can be run with it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bem: Option<BemParams>,
+    /// The coupled tank (BEM far field, SPH near field), if the case can be run coupled.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coupling: Option<CouplingSpec>,
     /// What to write, and until when.
     pub output: OutputSpec,
+}
+
+/// The coupled tank, `[coupling]` (DESIGN section 6): the BEM runs from the paddle
+/// to x_c + L_o and on through an absorbing beach of its own; the SPH runs from
+/// x_c to the end wall, its left wall moving with the BEM's depth-averaged flow;
+/// in the overlap [x_c, x_c + L_o] the SPH velocities are relaxed toward the BEM's.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CouplingSpec {
+    /// Left end of the SPH domain x_c (m): the rest position of its moving wall.
+    pub x_c: Real,
+    /// Length of the overlap (relaxation) zone L_o (m).
+    pub overlap: Real,
+    /// Length (m) of the BEM's absorbing beach beyond x_c + L_o (the BEM domain may
+    /// end beyond the tank's end wall).
+    pub beach_length: Real,
+    /// Peak damping rate of that beach over the characteristic wave's omega.
+    #[serde(default = "default_beach_strength")]
+    pub beach_strength: Real,
+    /// Spacing (m) of the columns where the BEM flow is sampled; by default H/20.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample_dx: Option<Real>,
+    /// Sampling points over the depth of each column.
+    #[serde(default = "default_sample_levels")]
+    pub sample_levels: usize,
+    /// Largest travel (m) of the SPH's moving wall either side of x_c; by default H/2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_travel: Option<Real>,
+}
+
+fn default_sample_levels() -> usize {
+    16
+}
+
+impl CouplingSpec {
+    /// Column spacing of the BEM sampling (m) in water of `depth`.
+    pub fn sample_dx(&self, depth: Real) -> Real {
+        self.sample_dx.unwrap_or(depth / 20.0)
+    }
+    /// Largest travel of the moving wall (m) in water of `depth`.
+    pub fn max_travel(&self, depth: Real) -> Real {
+        self.max_travel.unwrap_or(0.5 * depth)
+    }
 }
 
 /// The tank: a rectangular channel from the wave maker's rest position (x = 0)
@@ -94,6 +140,8 @@ pub enum WavemakerSpec {
     /// A rigid rotation about the hinge whose displacement at the still water
     /// level is R(t) (S/2) sin(omega t).
     Flap(FlapSpec),
+    /// A piston driven by a focused wave packet (Section 3.3), see [`crate::packet`].
+    Packet(crate::packet::PacketSpec),
 }
 
 /// A piston's law.
@@ -137,17 +185,20 @@ impl WavemakerSpec {
     /// Piston or flap.
     pub fn kind(&self) -> PaddleKind {
         match self {
-            Self::Piston(_) => PaddleKind::Piston,
+            Self::Piston(_) | Self::Packet(_) => PaddleKind::Piston,
             Self::Flap(f) => PaddleKind::Flap {
                 hinge_height: f.hinge_height,
             },
         }
     }
-    /// Full stroke (m).
+    /// Full stroke (m); for a packet, twice the sum of the components' paddle
+    /// amplitudes (a bound on the peak-to-peak travel; needs the depth and g, so
+    /// it is given by [`crate::wavemaker::Wavemaker::stroke`] instead: NaN here).
     pub fn stroke(&self) -> Real {
         match self {
             Self::Piston(p) => p.stroke,
             Self::Flap(f) => f.stroke,
+            Self::Packet(_) => Real::NAN,
         }
     }
     /// Ramp duration (s).
@@ -155,16 +206,22 @@ impl WavemakerSpec {
         match self {
             Self::Piston(p) => p.ramp,
             Self::Flap(f) => f.ramp,
+            Self::Packet(p) => p.ramp,
         }
     }
     fn wavelength_period(&self) -> (Option<Real>, Option<Real>) {
         match self {
             Self::Piston(p) => (p.wavelength, p.period),
             Self::Flap(f) => (f.wavelength, f.period),
+            Self::Packet(_) => (None, None),
         }
     }
-    /// Angular frequency (rad/s), from the period or from the wavelength by linear dispersion.
+    /// Angular frequency (rad/s), from the period or from the wavelength by linear
+    /// dispersion; for a packet, that of its middle component.
     pub fn omega(&self, depth: Real, g: Real) -> Real {
+        if let Self::Packet(p) = self {
+            return crate::packet::Packet::new(p, depth, g).central().omega;
+        }
         match self.wavelength_period() {
             (_, Some(t)) => 2.0 * PI / t,
             (Some(l), None) => theory::omega_from_wavelength(l, depth, g),
@@ -565,12 +622,14 @@ impl Case {
             finite_pos("tank.freeboard", f)?;
         }
         let h = t.depth;
-        if let Some(w) = &self.wavemaker {
-            let (name, p) = match w {
-                WavemakerSpec::Piston(_) => ("wavemaker.piston", ""),
-                WavemakerSpec::Flap(_) => ("wavemaker.flap", ""),
+        if let Some(WavemakerSpec::Packet(p)) = &self.wavemaker {
+            self.validate_packet(p, file)?;
+        } else if let Some(w) = &self.wavemaker {
+            let name = match w {
+                WavemakerSpec::Piston(_) => "wavemaker.piston",
+                WavemakerSpec::Flap(_) => "wavemaker.flap",
+                WavemakerSpec::Packet(_) => "wavemaker.packet",
             };
-            let _ = p;
             let stroke = w.stroke();
             if !stroke.is_finite() || stroke < 0.0 {
                 return Err(bad(
@@ -758,6 +817,74 @@ impl Case {
                 ));
             }
         }
+        if let Some(c) = &self.coupling {
+            finite_pos("coupling.x_c", c.x_c)?;
+            finite_pos("coupling.overlap", c.overlap)?;
+            finite_pos("coupling.beach_length", c.beach_length)?;
+            if c.x_c + c.overlap >= t.length {
+                return Err(bad(
+                    "coupling.overlap",
+                    c.overlap,
+                    &format!(
+                        "x_c + overlap must end before the end wall at {} m",
+                        t.length
+                    ),
+                ));
+            }
+            if !c.beach_strength.is_finite() || c.beach_strength < 0.0 {
+                return Err(bad(
+                    "coupling.beach_strength",
+                    c.beach_strength,
+                    "must be zero or positive",
+                ));
+            }
+            let sdx = c.sample_dx(h);
+            finite_pos("coupling.sample_dx", sdx)?;
+            if sdx > 0.25 * c.overlap {
+                return Err(bad(
+                    "coupling.sample_dx",
+                    sdx,
+                    "the overlap needs at least 4 sampling columns",
+                ));
+            }
+            if c.sample_levels < 4 {
+                return Err(bad(
+                    "coupling.sample_levels",
+                    c.sample_levels as Real,
+                    "at least 4 points over the depth",
+                ));
+            }
+            let travel = c.max_travel(h);
+            finite_pos("coupling.max_travel", travel)?;
+            if travel >= c.x_c.min(c.overlap) {
+                return Err(bad(
+                    "coupling.max_travel",
+                    travel,
+                    "the wall must stay right of the paddle and inside the overlap: below x_c and the overlap",
+                ));
+            }
+            if self.wavemaker.is_none() {
+                return Err(CaseError::Invalid {
+                    file: file.to_owned(),
+                    field: "wavemaker".into(),
+                    value: "(missing)".into(),
+                    reason: "a coupled tank needs a wave maker to drive the BEM".into(),
+                });
+            }
+            if let Some(s) = &self.sph {
+                let n = c.x_c * s.resolution / h;
+                if (n - n.round()).abs() > 1e-6 * n.max(1.0) {
+                    return Err(bad(
+                        "coupling.x_c",
+                        c.x_c,
+                        &format!(
+                            "must be a whole number of particle spacings dx = {} m",
+                            s.dx(h)
+                        ),
+                    ));
+                }
+            }
+        }
         let o = &self.output;
         finite_pos("output.t_end", o.t_end)?;
         finite_pos("output.interval", o.interval)?;
@@ -794,6 +921,70 @@ impl Case {
                     reason: "two probes have this name".into(),
                 });
             }
+        }
+        Ok(())
+    }
+
+    fn validate_packet(&self, p: &crate::packet::PacketSpec, file: &str) -> Result<(), CaseError> {
+        let bad = |field: &str, value: String, reason: &str| CaseError::Invalid {
+            file: file.to_owned(),
+            field: format!("wavemaker.packet.{field}"),
+            value,
+            reason: reason.to_owned(),
+        };
+        let (h, g, len) = (self.depth(), self.gravity(), self.tank.length);
+        if p.components < 2 {
+            return Err(bad(
+                "components",
+                p.components.to_string(),
+                "a packet needs at least 2 components",
+            ));
+        }
+        if !(p.f_min.is_finite() && p.f_min > 0.0) {
+            return Err(bad(
+                "f_min",
+                p.f_min.to_string(),
+                "must be a positive frequency f sqrt(H/g)",
+            ));
+        }
+        if !(p.f_max.is_finite() && p.f_max > p.f_min) {
+            return Err(bad("f_max", p.f_max.to_string(), "must be above f_min"));
+        }
+        if !(p.focus_x.is_finite() && p.focus_x > 0.0 && p.focus_x < len) {
+            return Err(bad(
+                "focus_x",
+                p.focus_x.to_string(),
+                "the focus must lie inside the tank, 0 < x_b < length (m)",
+            ));
+        }
+        if !(p.focus_t.is_finite() && p.focus_t > 0.0) {
+            return Err(bad(
+                "focus_t",
+                p.focus_t.to_string(),
+                "must be a positive time (s)",
+            ));
+        }
+        if !(p.focus_amplitude.is_finite() && p.focus_amplitude > 0.0 && p.focus_amplitude < h) {
+            return Err(bad(
+                "focus_amplitude",
+                p.focus_amplitude.to_string(),
+                "must be positive and below the depth (m)",
+            ));
+        }
+        if !(p.ramp.is_finite() && p.ramp >= 0.0) {
+            return Err(bad(
+                "ramp",
+                p.ramp.to_string(),
+                "must be zero (no ramp) or positive (s)",
+            ));
+        }
+        let travel = crate::packet::Packet::new(p, h, g).displacement_bound();
+        if travel >= 0.5 * len {
+            return Err(bad(
+                "focus_amplitude",
+                p.focus_amplitude.to_string(),
+                &format!("the paddle could travel {travel:.3} m, half the tank or more"),
+            ));
         }
         Ok(())
     }

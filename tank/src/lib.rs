@@ -11,6 +11,7 @@ pub mod case;
 pub mod math;
 pub mod metrics;
 pub mod output;
+pub mod packet;
 pub mod theory;
 pub mod vtk;
 pub mod wavemaker;

@@ -3,6 +3,7 @@
 
 use crate::case::{PaddleKind, WavemakerSpec};
 use crate::math::{Real, Vec2, PI};
+use crate::packet::Packet;
 use crate::theory;
 
 /// The ramp of eq. (A.3): R(t) = (1 - cos(pi t / tau))/2 for t < tau, 1 after.
@@ -97,18 +98,30 @@ pub struct Wavemaker {
     pub ramp: Real,
     /// Still water depth (m).
     pub depth: Real,
+    /// The focused packet that replaces the regular sinusoid, if the law is `[wavemaker.packet]`
+    /// (then `stroke` is twice the bound on |X|, `omega` the middle component's).
+    pub packet: Option<Packet>,
 }
 
 impl Wavemaker {
     /// Resolves a case's wave-maker spec in water of `depth` under gravity `g`.
     pub fn new(spec: &WavemakerSpec, depth: Real, g: Real) -> Self {
         let omega = spec.omega(depth, g);
+        let packet = match spec {
+            WavemakerSpec::Packet(p) => Some(Packet::new(p, depth, g)),
+            _ => None,
+        };
+        let stroke = match &packet {
+            Some(p) => 2.0 * p.displacement_bound(),
+            None => spec.stroke(),
+        };
         Self {
             kind: spec.kind(),
-            stroke: spec.stroke(),
+            stroke,
             omega,
             ramp: spec.ramp(),
             depth,
+            packet,
         }
     }
 
@@ -121,9 +134,14 @@ impl Wavemaker {
     }
 
     /// Horizontal displacement of the paddle at the still water level and its
-    /// first two time derivatives: x_w = R(t) (S/2) sin(omega t), eqs. (A.1)-(A.3).
+    /// first two time derivatives: x_w = R(t) (S/2) sin(omega t), eqs. (A.1)-(A.3);
+    /// for a packet, x_w = R(t) X(t) with X the sum of the components.
     pub fn displacement(&self, t: Real) -> (Real, Real, Real) {
         let (r, dr, ddr) = ramp(t, self.ramp);
+        if let Some(p) = &self.packet {
+            let (x, v, a) = p.displacement(t);
+            return (r * x, dr * x + r * v, ddr * x + 2.0 * dr * v + r * a);
+        }
         let a = 0.5 * self.stroke;
         let (s, c) = (self.omega * t).sin_cos();
         let w = self.omega;
@@ -171,7 +189,11 @@ impl Wavemaker {
     }
 
     /// Wave height H_w (m) of the progressive wave predicted by Biesel's linear transfer function.
+    /// For a packet: twice the linear crest elevation at the focus.
     pub fn biesel_wave_height(&self, g: Real) -> Real {
+        if let Some(p) = &self.packet {
+            return 2.0 * p.focus_amplitude();
+        }
         let k = theory::wavenumber(self.omega, self.depth, g);
         let tf = match self.kind {
             PaddleKind::Piston => theory::biesel_piston(k, self.depth),
@@ -193,6 +215,7 @@ mod tests {
             omega: 2.0,
             ramp: 1.5,
             depth: 1.0,
+            packet: None,
         }
     }
 

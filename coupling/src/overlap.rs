@@ -1,0 +1,220 @@
+//! The overlap zone: the BEM flow sampled on columns, interpolated in space and
+//! time for the SPH, and the relaxation weight.
+//!
+//! The BEM's interior evaluation (boundary integral with the nearest node's
+//! Taylor field subtracted, `bem::interior`) is too costly to call for every
+//! particle at every SPH step, so it is done once per BEM time level on a fixed
+//! set of columns x_i (spacing `coupling.sample_dx`) at the terrain-following
+//! heights y = -H + s_j (H + eta(x_i)), s_j = (j + 1/2)/n (points strictly
+//! inside the water, so the integral is never taken on the boundary). Between
+//! columns the fields are linear in x; along a column linear in s, and linearly
+//! extrapolated above the top level (a particle above the BEM's surface gets the
+//! continued profile, clamped at s = 1.1). Between two BEM time levels the
+//! sampled fields are linear in time.
+
+use tank::math::{Real, Vec2};
+
+/// The relaxation weight of Jacobsen, Fuhrman & Fredsoe (2012), eq. (9):
+/// w(chi) = 1 - (exp(chi^3.5) - 1)/(exp(1) - 1), chi = (x - x_c)/L_o clamped to [0, 1]:
+/// 1 (the BEM's value) at x_c, 0 (the SPH's own value) at x_c + L_o.
+pub fn relaxation_weight(chi: Real) -> Real {
+    let c = chi.clamp(0.0, 1.0);
+    1.0 - (c.powf(3.5).exp() - 1.0) / (std::f64::consts::E - 1.0)
+}
+
+/// The BEM flow on the sampling columns at one time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Slice {
+    /// Time (s).
+    pub t: Real,
+    /// Column positions (m), increasing and evenly spaced.
+    pub xs: Vec<Real>,
+    /// Free-surface elevation at each column (m).
+    pub eta: Vec<Real>,
+    /// Number of levels per column.
+    pub levels: usize,
+    /// Velocity at column i, level j: `u[i * levels + j]` (m/s).
+    pub u: Vec<Vec2>,
+    /// Depth-averaged horizontal velocity Q/(H + eta) at each column (m/s): the
+    /// midpoint rule in s on the levels, which are the midpoints of n equal cells.
+    pub mean_u: Vec<Real>,
+    /// Still water depth (m).
+    pub depth: Real,
+}
+
+impl Slice {
+    /// The sampling points of columns `xs` with elevations `eta`: y = -H + s_j (H + eta).
+    pub fn points(xs: &[Real], eta: &[Real], levels: usize, depth: Real) -> Vec<Vec2> {
+        let mut p = Vec::with_capacity(xs.len() * levels);
+        for (&x, &e) in xs.iter().zip(eta) {
+            for j in 0..levels {
+                let s = (j as Real + 0.5) / levels as Real;
+                p.push(Vec2::new(x, -depth + s * (depth + e)));
+            }
+        }
+        p
+    }
+
+    /// A slice from the velocities at [`Slice::points`].
+    pub fn new(
+        t: Real,
+        xs: Vec<Real>,
+        eta: Vec<Real>,
+        levels: usize,
+        depth: Real,
+        u: Vec<Vec2>,
+    ) -> Self {
+        let mean_u = (0..xs.len())
+            .map(|i| {
+                u[i * levels..(i + 1) * levels]
+                    .iter()
+                    .map(|v| v.x)
+                    .sum::<Real>()
+                    / levels as Real
+            })
+            .collect();
+        Self {
+            t,
+            xs,
+            eta,
+            levels,
+            u,
+            mean_u,
+            depth,
+        }
+    }
+
+    /// Column index and weight of x: x = (1 - w) xs[i] + w xs[i + 1], clamped to the columns.
+    fn locate(&self, x: Real) -> (usize, Real) {
+        let n = self.xs.len();
+        let dx = self.xs[1] - self.xs[0];
+        let f = ((x - self.xs[0]) / dx).clamp(0.0, (n - 1) as Real);
+        let i = (f.floor() as usize).min(n - 2);
+        (i, f - i as Real)
+    }
+
+    /// Elevation (m) at x, linear between columns.
+    pub fn eta_at(&self, x: Real) -> Real {
+        let (i, w) = self.locate(x);
+        (1.0 - w) * self.eta[i] + w * self.eta[i + 1]
+    }
+
+    /// Depth-averaged horizontal velocity (m/s) at x.
+    pub fn mean_u_at(&self, x: Real) -> Real {
+        let (i, w) = self.locate(x);
+        (1.0 - w) * self.mean_u[i] + w * self.mean_u[i + 1]
+    }
+
+    /// Volume flux Q = (H + eta) mean_u (m^2/s) at x.
+    pub fn flux_at(&self, x: Real) -> Real {
+        let (i, w) = self.locate(x);
+        let q = |k: usize| (self.depth + self.eta[k]) * self.mean_u[k];
+        (1.0 - w) * q(i) + w * q(i + 1)
+    }
+
+    fn column_velocity(&self, i: usize, y: Real) -> Vec2 {
+        let n = self.levels;
+        let s = ((y + self.depth) / (self.depth + self.eta[i])).clamp(0.0, 1.1);
+        let f = (s * n as Real - 0.5).clamp(0.0, (n - 1) as Real + 0.6 * n as Real);
+        let j = (f.floor() as usize).min(n - 2);
+        let w = f - j as Real;
+        let col = &self.u[i * n..(i + 1) * n];
+        (1.0 - w) * col[j] + w * col[j + 1]
+    }
+
+    /// Velocity (m/s) at a point: linear in s along the two nearest columns, linear between them.
+    pub fn velocity_at(&self, p: Vec2) -> Vec2 {
+        let (i, w) = self.locate(p.x);
+        (1.0 - w) * self.column_velocity(i, p.y) + w * self.column_velocity(i + 1, p.y)
+    }
+}
+
+/// Two consecutive slices and linear interpolation in time between them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeWindow {
+    /// The earlier slice.
+    pub a: Slice,
+    /// The later slice.
+    pub b: Slice,
+}
+
+impl TimeWindow {
+    fn weight(&self, t: Real) -> Real {
+        let d = self.b.t - self.a.t;
+        if d <= 0.0 {
+            return 0.0;
+        }
+        (t - self.a.t) / d
+    }
+    /// Elevation (m) at x and time t.
+    pub fn eta_at(&self, x: Real, t: Real) -> Real {
+        let w = self.weight(t);
+        (1.0 - w) * self.a.eta_at(x) + w * self.b.eta_at(x)
+    }
+    /// Velocity (m/s) at p and time t.
+    pub fn velocity_at(&self, p: Vec2, t: Real) -> Vec2 {
+        let w = self.weight(t);
+        (1.0 - w) * self.a.velocity_at(p) + w * self.b.velocity_at(p)
+    }
+    /// Volume flux (m^2/s) at x and time t.
+    pub fn flux_at(&self, x: Real, t: Real) -> Real {
+        let w = self.weight(t);
+        (1.0 - w) * self.a.flux_at(x) + w * self.b.flux_at(x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn weight_goes_from_one_to_zero() {
+        assert_relative_eq!(relaxation_weight(0.0), 1.0);
+        assert_relative_eq!(relaxation_weight(1.0), 0.0, epsilon = 1e-15);
+        assert_relative_eq!(relaxation_weight(-1.0), 1.0);
+        assert_relative_eq!(relaxation_weight(2.0), 0.0, epsilon = 1e-15);
+        let mut last = 1.0;
+        for i in 1..=100 {
+            let w = relaxation_weight(i as Real / 100.0);
+            assert!(w < last);
+            last = w;
+        }
+    }
+
+    /// A linear wave's velocity field is reproduced from its samples to the
+    /// interpolation error, and the depth average is its flux over the depth.
+    #[test]
+    fn slice_interpolates_a_linear_wave() {
+        let (h, g, a) = (1.0, 9.81, 0.01);
+        let k = 2.0;
+        let w = (g * k * (k * h as Real).tanh()).sqrt();
+        let field = |p: Vec2| {
+            let c = a * w / (k * h).sinh();
+            Vec2::new(
+                c * (k * (p.y + h)).cosh() * (k * p.x).cos(),
+                c * (k * (p.y + h)).sinh() * (k * p.x).sin(),
+            )
+        };
+        let xs: Vec<Real> = (0..41).map(|i| 0.05 * i as Real).collect();
+        let eta: Vec<Real> = xs.iter().map(|&x| a * (k * x).cos()).collect();
+        let levels = 16;
+        let pts = Slice::points(&xs, &eta, levels, h);
+        let u = pts.iter().map(|&p| field(p)).collect();
+        let s = Slice::new(0.0, xs, eta, levels, h, u);
+        let umax = a * w / (k * h).tanh();
+        for &(x, y) in &[(0.33, -0.5), (1.01, -0.02), (1.5, -0.97), (0.7, 0.0)] {
+            let p = Vec2::new(x, y);
+            let e = (s.velocity_at(p) - field(p)).norm();
+            assert!(e < 0.01 * umax, "at ({x}, {y}): {e:.3e} of {umax:.3e}");
+        }
+        // Flux: the integral of u_x from the bottom to the sampled surface,
+        // a omega / (k sinh kH) sinh k(H + eta) cos kx (a omega/k cos kx to first order).
+        for &x in &[0.2, 0.9, 1.6] {
+            let e = a * (k * x).cos();
+            let q = a * w / (k * (k * h).sinh()) * (k * (h + e)).sinh() * (k * x).cos();
+            let err = (s.flux_at(x) - q).abs();
+            assert!(err < 2e-3 * a * w / k, "flux at {x}: {err:.3e}");
+        }
+    }
+}

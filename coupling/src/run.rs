@@ -1,0 +1,185 @@
+//! A whole coupled run, writing the outputs of DESIGN section 8.
+
+use std::path::Path;
+use std::time::Instant;
+
+use tank::case::Case;
+use tank::math::Real;
+use tank::output::{write_surface, SeriesWriter, Summary};
+
+use crate::solver::Coupled;
+use crate::CouplingError;
+
+/// Options of a run besides the case.
+#[derive(Default)]
+pub struct RunOptions {
+    /// H/dx of the SPH, overriding the case's `sph.resolution`.
+    pub resolution: Option<Real>,
+    /// Nodes per wavelength of the BEM, overriding the case's `bem.nodes_per_wavelength`.
+    pub bem_resolution: Option<Real>,
+    /// End time (s), overriding the case's `output.t_end`.
+    pub t_end: Option<Real>,
+    /// Threads of the rayon pool the run is in (reported in the summary).
+    pub threads: usize,
+    /// Called with the simulated time after each SPH step.
+    pub progress: Option<Box<dyn Fn(Real) + Send + Sync>>,
+}
+
+/// Runs a case with a `[coupling]` table into `out_dir` (which exists):
+/// `probes.csv` (eta in m: the SPH's right of the wall, the BEM's left of it),
+/// `energy.csv` (t, kinetic, potential, total of the SPH domain per unit width and
+/// density in m^4/s^2, mass of the SPH particles in kg/m, then `mass_in` (kg/m),
+/// the mass that crossed x_c by the BEM's flux, `mass_change` (kg/m), the SPH
+/// domain's mass change in [x_c, L], and `wall_x` (m), the moving wall),
+/// `surface/<time>.csv` (BEM left of the wall, SPH right of it) and `summary.json`
+/// (solver "coupled"). An SPH instability or a BEM failure ends the run with
+/// status "stopped: ..." and returns Ok; a case that cannot be coupled is an error.
+pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, CouplingError> {
+    let start = Instant::now();
+    let mut c = Coupled::new(case, opts.resolution, opts.bem_resolution)?;
+    let t_end = opts.t_end.unwrap_or(case.output.t_end);
+    let names: Vec<&str> = std::iter::once("t")
+        .chain(case.output.probes.iter().map(|p| p.name.as_str()))
+        .collect();
+    let mut probes = SeriesWriter::create(&out_dir.join("probes.csv"), &names)?;
+    let mut energy = SeriesWriter::create(
+        &out_dir.join("energy.csv"),
+        &[
+            "t",
+            "kinetic",
+            "potential",
+            "total",
+            "mass",
+            "mass_in",
+            "mass_change",
+            "wall_x",
+        ],
+    )?;
+    let interval = case.output.interval;
+    let mut snapshots: Vec<Real> = case.output.snapshots.clone();
+    snapshots.sort_by(Real::total_cmp);
+    let mut next_snapshot = 0;
+    let mut next_output = 0.0;
+    let eps_t = 1e-9 * c.sph.dt;
+    let mut status = "completed".to_owned();
+    let (mut max_in, mut max_err): (Real, Real) = (0.0, 0.0);
+    let mass0 = c.sph.mass();
+    loop {
+        let t = c.t();
+        if t >= next_output - eps_t {
+            let field = c.sph_field();
+            let mut row = vec![t];
+            row.extend(case.output.probes.iter().map(|p| c.eta(&field, p.x)));
+            probes.row(&row)?;
+            let (k, p) = (c.sph.kinetic_energy(), c.sph.potential_energy());
+            let dm = c.mass_change(&field);
+            max_in = max_in.max(c.mass_in.abs());
+            max_err = max_err.max((c.mass_in - dm).abs());
+            energy.row(&[t, k, p, k + p, c.sph.mass(), c.mass_in, dm, c.wall_x()])?;
+            next_output += interval;
+        }
+        while next_snapshot < snapshots.len() && t >= snapshots[next_snapshot] - 0.5 * c.sph.dt {
+            write_snapshot(&c, out_dir, t)?;
+            next_snapshot += 1;
+        }
+        if t >= t_end - eps_t {
+            break;
+        }
+        if let Err(e) = c.step() {
+            match e {
+                CouplingError::Io(e) => return Err(CouplingError::Io(e)),
+                e => {
+                    status = format!("stopped: {e}");
+                    break;
+                }
+            }
+        }
+        if let Err(e) = c.sph.check() {
+            status = format!("stopped: SPH {e}");
+            break;
+        }
+        if let Some(p) = &opts.progress {
+            p(c.t());
+        }
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let h = case.depth();
+    let mut extra = serde_json::Map::new();
+    let mut put = |k: &str, v: serde_json::Value| {
+        extra.insert(k.to_owned(), v);
+    };
+    put(
+        "coupling_boundary",
+        "moving wall: a piston ghost wall at x_c + X(t), dX/dt = the BEM's depth-averaged velocity at the wall; velocities relaxed toward the BEM's in [x_c, x_c + L_o] (Jacobsen et al. 2012 weight)".into(),
+    );
+    put("x_c", c.spec.x_c.into());
+    put("overlap", c.spec.overlap.into());
+    put("bem_beach_length", c.spec.beach_length.into());
+    put(
+        "bem_domain_length",
+        (c.spec.x_c + c.spec.overlap + c.spec.beach_length).into(),
+    );
+    put("sph_domain_length", c.sph.length.into());
+    put("dx", c.sph.dx.into());
+    put("bem_resolution", c.bem.resolution.into());
+    put("bem_steps", c.bem.steps.into());
+    put("bem_dt", c.bem.dt.into());
+    put("bem_wall_time", c.bem_time.into());
+    put("sph_wall_time", c.sph_time.into());
+    put("mass_in_max_abs_kg_m", max_in.into());
+    put("mass_balance_max_abs_kg_m", max_err.into());
+    put(
+        "mass_balance_relative",
+        (if max_in > 0.0 { max_err / max_in } else { 0.0 }).into(),
+    );
+    put("sph_mass_drift", ((c.sph.mass() - mass0) / mass0).into());
+    put("t_nd", (c.t() / case.time_scale()).into());
+    put("wall_travel_max_m", c.spec.max_travel(h).into());
+    let summary = Summary {
+        case: case.name.clone(),
+        solver: "coupled".into(),
+        status,
+        resolution: case.depth() / c.sph.dx,
+        particles: Some(c.sph.particles()),
+        nodes: Some(c.bem.model_nodes()),
+        steps: c.sph.steps,
+        dt: c.sph.dt,
+        t_end: c.t(),
+        wall_time: wall,
+        threads: opts.threads.max(1),
+        extra,
+    };
+    summary.write(out_dir)?;
+    Ok(summary)
+}
+
+/// The coupled free surface: the BEM's nodes left of where the SPH is trusted, the SPH's profile (spacing dx) right of it.
+fn write_snapshot(c: &Coupled, dir: &Path, t: Real) -> std::io::Result<()> {
+    let field = c.sph_field();
+    let from = c.sph_from();
+    let mut xs: Vec<Real> = Vec::new();
+    let mut eta: Vec<Real> = Vec::new();
+    for p in &c.bem.state.nodes {
+        if p.x < from {
+            xs.push(p.x);
+            eta.push(c.bem_eta(p.x));
+        }
+    }
+    let xc = c.spec.x_c;
+    let n = (c.sph.length / c.sph.dx).round() as usize;
+    for i in 0..n {
+        let x = xc + (i as Real + 0.5) * c.sph.dx;
+        if x >= from {
+            xs.push(x);
+            eta.push(field.elevation(x - xc).unwrap_or(Real::NAN));
+        }
+    }
+    write_surface(
+        dir,
+        t,
+        &xs,
+        &eta,
+        "coupled: BEM-MEL nodes left of the moving wall + 3h, SPH fill-fraction profile right of it",
+    )?;
+    Ok(())
+}
