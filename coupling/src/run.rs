@@ -30,7 +30,9 @@ pub struct RunOptions {
 /// `energy.csv` (t, kinetic, potential, total of the SPH domain per unit width and
 /// density in m^4/s^2, mass of the SPH particles in kg/m, then `mass_in` (kg/m),
 /// the mass that crossed x_c by the BEM's flux, `mass_change` (kg/m), the SPH
-/// domain's mass change in [x_c, L], and `wall_x` (m), the moving wall),
+/// domain's mass change in [x_c, L] (see [`Coupled::mass_change`]), `area_change`
+/// (kg/m), the same from the SPH's measured free surface (a diagnostic), and
+/// `wall_x` (m), the moving wall),
 /// `surface/<time>.csv` (BEM left of the wall, SPH right of it) and `summary.json`
 /// (solver "coupled"). An SPH instability or a BEM failure ends the run with
 /// status "stopped: ..." and returns Ok; a case that cannot be coupled is an error.
@@ -52,6 +54,7 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
             "mass",
             "mass_in",
             "mass_change",
+            "area_change",
             "wall_x",
         ],
     )?;
@@ -72,10 +75,20 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
             row.extend(case.output.probes.iter().map(|p| c.eta(&field, p.x)));
             probes.row(&row)?;
             let (k, p) = (c.sph.kinetic_energy(), c.sph.potential_energy());
-            let dm = c.mass_change(&field);
+            let dm = c.mass_change(&field, mass0);
             max_in = max_in.max(c.mass_in.abs());
             max_err = max_err.max((c.mass_in - dm).abs());
-            energy.row(&[t, k, p, k + p, c.sph.mass(), c.mass_in, dm, c.wall_x()])?;
+            energy.row(&[
+                t,
+                k,
+                p,
+                k + p,
+                c.sph.mass(),
+                c.mass_in,
+                dm,
+                c.area_change(&field),
+                c.wall_x(),
+            ])?;
             next_output += interval;
         }
         while next_snapshot < snapshots.len() && t >= snapshots[next_snapshot] - 0.5 * c.sph.dt {

@@ -283,9 +283,16 @@ impl Coupled {
         Ok(())
     }
 
-    /// u <- w u_BEM + (1 - w) u in the overlap zone.
+    /// u <- w u_BEM + (1 - w) u in the overlap zone, w = Jacobsen's weight times a
+    /// taper from 0 at the wall to 1 two kernel supports from it: the wall moves
+    /// with the depth average, the BEM's profile does not (deep water: the surface
+    /// moves kH times faster), and forcing the BEM's velocity on the particles
+    /// next to the wall would push them through it; there the ghosts' pressure
+    /// keeps them out and the profile is corrected further in.
     fn relax(&mut self) {
         let (xc, lo, t) = (self.spec.x_c, self.spec.overlap, self.sph.t);
+        let xw = self.wall_x();
+        let taper_len = 2.0 * self.sph.eval.kernel.support;
         let win = &self.window;
         self.sph
             .state
@@ -295,7 +302,9 @@ impl Coupled {
             .for_each(|(u, r)| {
                 let x = xc + r.x;
                 if x < xc + lo {
-                    let w = relaxation_weight((x - xc) / lo);
+                    let d = ((x - xw) / taper_len).clamp(0.0, 1.0);
+                    let taper = 0.5 * (1.0 - (std::f64::consts::PI * d).cos());
+                    let w = taper * relaxation_weight((x - xc) / lo);
                     let ub = win.velocity_at(Vec2::new(x, r.y), t);
                     *u = w * ub + (1.0 - w) * *u;
                 }
@@ -362,11 +371,28 @@ impl Coupled {
         inner + a * (h + eta(a)) + d * (h + eta(b))
     }
 
-    /// The SPH domain's mass change in [x_c, L] since t = 0 (kg/m): rho0 times the
-    /// change of [`Coupled::area`]. (The particles' mass never changes; the volume
-    /// sum m_i/rho_i is not used: the delta term moves the density level by O(1e-3),
-    /// which is as much as the whole signal.)
-    pub fn mass_change(&self, field: &ProbeField<'_>) -> Real {
+    /// The SPH domain's mass change in [x_c, L] since t = 0 (kg/m): the change of
+    /// the particles' mass (zero: they are neither created nor removed; kept in the
+    /// formula so that it stays true) plus rho0 X (H + eta) for the strip between
+    /// x_c and the wall at x_c + X, water the SPH side has gained (X > 0, eta the
+    /// BEM's there) or holds left of x_c (X < 0, eta the SPH's 3h right of the wall).
+    pub fn mass_change(&self, field: &ProbeField<'_>, mass0: Real) -> Real {
+        let x = self.track.at(self.sph.t).0;
+        let eta = if x > 0.0 {
+            self.window.eta_at(self.spec.x_c + 0.5 * x, self.sph.t)
+        } else {
+            field
+                .elevation(x + self.sph.eval.kernel.support)
+                .unwrap_or(0.0)
+        };
+        self.sph.mass() - mass0 + self.rho0 * x * (self.depth + eta)
+    }
+
+    /// The change of the SPH's water area in [x_c, L] since t = 0, rho0 times the
+    /// change of [`Coupled::area`] (kg/m): a diagnostic, independent of the wall's
+    /// bookkeeping but biased by the fill-fraction surface (at A/dx = 1 it reads a
+    /// mean level about 3% of A off when waves are present).
+    pub fn area_change(&self, field: &ProbeField<'_>) -> Real {
         self.rho0 * (self.area(field) - self.area0)
     }
 }

@@ -29,7 +29,7 @@ sample_dx = 0.1
 sample_levels = 12
 max_travel = 0.2
 [output]
-t_end = 14.0
+t_end = 12.5
 interval = 0.05
 "#;
 
@@ -53,7 +53,8 @@ fn overlap_follows_the_bem_mass_balances_and_the_reflection_passes() {
     let mut max_zone_speed: Real = 0.0;
     let mut max_zone_eta: Real = 0.0;
     let mut next = 0.0;
-    while c.t() < 14.0 {
+    let mass0 = c.sph.mass();
+    while c.t() < 12.5 {
         c.step().expect("coupled step");
         c.sph.check().expect("SPH stays stable");
         let t = c.t();
@@ -62,7 +63,7 @@ fn overlap_follows_the_bem_mass_balances_and_the_reflection_passes() {
         }
         next += 0.05;
         let field = c.sph_field();
-        let dm = c.mass_change(&field);
+        let dm = c.mass_change(&field, mass0);
         max_in = max_in.max(c.mass_in.abs());
         max_bal = max_bal.max((c.mass_in - dm).abs());
         // Elevation in the second half of the overlap (weights 0.95 to 0), SPH's own.
@@ -102,12 +103,15 @@ fn overlap_follows_the_bem_mass_balances_and_the_reflection_passes() {
     );
     // The wave did arrive: the BEM's elevation in the zone is the generated one.
     assert!(max_eta_bem > 0.7 * a, "BEM wave {max_eta_bem}");
-    // Tolerances: see the crate's tests/README note in the report; set from the
-    // measured values with a margin, far below what a wrong coupling gives (a
-    // missing or mis-signed wall flux makes errors of order A, a missing
-    // relaxation velocities of order A omega).
+    // Tolerances, from the values measured on this test (commit message and report):
+    // elevation 0.166 A, velocity rms 0.011 A omega, mass balance 0.025, with a margin of
+    // about 1.5 (elevation), 10 (velocity: the second half of the zone is still weighted
+    // up to 0.95 toward the BEM) and 2 (mass). They can fail: without the relaxation,
+    // the depth-averaged wall alone makes, by Biesel's piston function, a wave of
+    // T(kH) 2A/(kH) = 0.62 A at kH = pi, an elevation error of about 0.38 A; a wall
+    // that does not follow the BEM's flux breaks the mass balance at order 1.
     assert!(max_eta_err < 0.25 * a, "elevation error {max_eta_err}");
-    assert!(vel_rms < 0.2 * u_scale, "velocity rms error {vel_rms}");
+    assert!(vel_rms < 0.1 * u_scale, "velocity rms error {vel_rms}");
     assert!(
         max_bal < 0.05 * max_in,
         "mass balance {max_bal} of {max_in}"

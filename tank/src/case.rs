@@ -1092,6 +1092,75 @@ interval = 0.1
         assert!(e.to_string().contains("alpah"), "{e}");
     }
 
+    const COUPLED: &str = r#"
+[tank]
+depth = 1.0
+length = 7.0
+[wavemaker.piston]
+stroke = 0.05
+wavelength = 2.0
+[sph]
+resolution = 20
+[coupling]
+x_c = 3.0
+overlap = 1.0
+beach_length = 4.0
+[output]
+t_end = 1.0
+interval = 0.1
+"#;
+
+    #[test]
+    fn coupling_table_parses_and_bad_values_are_named() {
+        let c = Case::parse(COUPLED, "c.toml", &[]).expect("parses");
+        c.validate("c.toml").expect("valid");
+        let k = c.coupling.as_ref().expect("coupling");
+        assert_eq!(k.sample_levels, 16);
+        assert_eq!(k.sample_dx(1.0), 0.05);
+        for (set, field) in [
+            ("coupling.x_c=-1", "coupling.x_c"),
+            ("coupling.overlap=4.5", "coupling.overlap"),
+            ("coupling.beach_length=0", "coupling.beach_length"),
+            ("coupling.x_c=3.01", "coupling.x_c"),
+            ("coupling.max_travel=1.5", "coupling.max_travel"),
+            ("coupling.sample_levels=2", "coupling.sample_levels"),
+        ] {
+            let c = Case::parse(COUPLED, "c.toml", &[set.into()]).expect("parses");
+            let e = c.validate("c.toml").expect_err(set);
+            assert!(e.to_string().contains(field), "{set}: {e}");
+        }
+        let e = Case::parse(COUPLED, "c.toml", &["coupling.xc=3".into()]).expect_err("unknown key");
+        assert!(e.to_string().contains("xc"), "{e}");
+    }
+
+    #[test]
+    fn packet_law_parses_and_bad_values_are_named() {
+        let text = COUPLED.replace(
+            "[wavemaker.piston]\nstroke = 0.05\nwavelength = 2.0",
+            "[wavemaker.packet]\nfocus_x = 5.0\nfocus_t = 10.0\nfocus_amplitude = 0.05",
+        );
+        let c = Case::parse(&text, "p.toml", &[]).expect("parses");
+        c.validate("p.toml").expect("valid");
+        let (_, a, _) = c.characteristic_wave().expect("wave");
+        assert!((a - 0.05).abs() < 1e-12);
+        for (set, field) in [
+            ("wavemaker.packet.focus_x=8", "wavemaker.packet.focus_x"),
+            ("wavemaker.packet.f_max=0.1", "wavemaker.packet.f_max"),
+            (
+                "wavemaker.packet.components=1",
+                "wavemaker.packet.components",
+            ),
+            (
+                "wavemaker.packet.focus_amplitude=0",
+                "wavemaker.packet.focus_amplitude",
+            ),
+        ] {
+            let c = Case::parse(&text, "p.toml", &[set.into()]).expect("parses");
+            let e = c.validate("p.toml").expect_err(set);
+            assert!(e.to_string().contains(field), "{set}: {e}");
+        }
+    }
+
     #[test]
     fn impossible_values_are_named() {
         for (set, field) in [
