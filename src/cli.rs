@@ -136,6 +136,9 @@ enum Command {
 pub enum ReportKind {
     /// E_kin(t) of the standing wave against Lighthill's eq. (9), the paper's Figs. 2 and 3.
     StandingWave,
+    /// The focused packet with BEM, SPH and coupled at H/dx = 25, 50, 100, 200 up to
+    /// --max-resolution (Figs. 13 and 15, eps_R and wall time).
+    Packet,
 }
 
 /// The folder of the bundled cases.
@@ -366,6 +369,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 ReportKind::StandingWave => {
                     let out = out.unwrap_or_else(|| PathBuf::from("reports/standing-wave"));
                     crate::report::standing_wave(&out, &pool, n, max_resolution, periods)?;
+                }
+                ReportKind::Packet => {
+                    let out = out.unwrap_or_else(|| PathBuf::from("reports/packet"));
+                    let res: Vec<u32> = [25, 50, 100, 200]
+                        .into_iter()
+                        .filter(|&r| r <= max_resolution)
+                        .collect();
+                    crate::packet_report::packet(&out, &pool, n, &res)?;
                 }
             }
             Ok(ExitCode::SUCCESS)

@@ -1,6 +1,7 @@
 //! `nwt`, the numerical wave tank: command-line program.
 
 mod cli;
+mod packet_report;
 mod plot;
 mod report;
 

@@ -1,0 +1,284 @@
+//! `nwt report packet`: the focused wave packet of Section 3.3 with the three
+//! solvers, as the paper's Fig. 13 (probe records P1-P9 of BEM, SPH and coupled),
+//! Fig. 15 left (the free surface at the plunge), and a table of eps_R (eq. B.3,
+//! against the BEM, up to t sqrt(g/H) = 51) and wall time per solver and
+//! resolution, with the coupled run's speed-up over the pure SPH.
+//!
+//! Runs are kept in `<out>/runs/<solver>_<H/dx>` and reused when their
+//! summary.json exists (delete a folder to redo it). Not drawn: the vorticity
+//! after the plunge (Fig. 15 right); run the coupled case with `--vtk-every`
+//! for ParaView instead.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use tank::case::Case;
+use tank::math::Real;
+use tank::metrics::{relative_error, Signal};
+use tank::output::{read_csv, write_atomic, Summary};
+
+use crate::plot::{line_figure, Series};
+
+/// The end of the comparison window, t sqrt(g/H) (the paper's Fig. 13: breaking after it).
+const T_COMPARE: Real = 51.0;
+
+struct Run {
+    label: String,
+    dir: PathBuf,
+    summary: Summary,
+}
+
+fn load_summary(dir: &Path) -> Option<Summary> {
+    let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+fn run(
+    case: &Case,
+    solver: &str,
+    resolution: Option<u32>,
+    runs: &Path,
+    pool: &rayon::ThreadPool,
+    threads: usize,
+) -> Result<Run> {
+    let label = match resolution {
+        Some(r) => format!("{solver}_{r}"),
+        None => solver.to_owned(),
+    };
+    let dir = runs.join(&label);
+    if let Some(summary) = load_summary(&dir) {
+        eprintln!("report packet: reusing {}", dir.display());
+        return Ok(Run {
+            label,
+            dir,
+            summary,
+        });
+    }
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    eprintln!("report packet: running {label} into {}", dir.display());
+    let res = resolution.map(Real::from);
+    let summary = match solver {
+        "bem" => {
+            let opts = bem::RunOptions {
+                threads,
+                ..Default::default()
+            };
+            pool.install(|| bem::run_case(case, &opts, &dir))
+                .with_context(|| format!("BEM run of {}", case.name))?
+        }
+        "sph" => {
+            let opts = sph::run::RunOptions {
+                resolution: res,
+                threads,
+                ..Default::default()
+            };
+            pool.install(|| sph::run::run_case(case, &opts, &dir))
+                .with_context(|| format!("SPH run of {}", case.name))?
+        }
+        _ => {
+            let opts = coupling::RunOptions {
+                resolution: res,
+                threads,
+                ..Default::default()
+            };
+            pool.install(|| coupling::run_case(case, &opts, &dir))
+                .with_context(|| format!("coupled run of {}", case.name))?
+        }
+    };
+    Ok(Run {
+        label,
+        dir,
+        summary,
+    })
+}
+
+/// Probe records of a run: (names, t, columns).
+fn probes(dir: &Path) -> Result<(Vec<String>, Vec<Vec<Real>>)> {
+    let p = dir.join("probes.csv");
+    read_csv(&p).with_context(|| format!("reading {}", p.display()))
+}
+
+fn column(data: &[Vec<Real>], j: usize, ts: Real) -> Signal {
+    let (s, f): (Vec<Real>, Vec<Real>) = data
+        .iter()
+        .filter(|r| r[j].is_finite())
+        .map(|r| (r[0] / ts, r[j]))
+        .unzip();
+    Signal::new(s, f)
+}
+
+/// Runs (or reuses) BEM, SPH and coupled at each H/dx in `resolutions` and writes the report into `out`.
+pub fn packet(
+    out: &Path,
+    pool: &rayon::ThreadPool,
+    threads: usize,
+    resolutions: &[u32],
+) -> Result<()> {
+    let path = crate::cli::cases_dir().join("packet.toml");
+    let case = Case::load(&path, &[]).with_context(|| format!("loading {}", path.display()))?;
+    let runs_dir = out.join("runs");
+    std::fs::create_dir_all(&runs_dir)?;
+    let ts = case.time_scale();
+    let h = case.depth();
+    let bem = run(&case, "bem", None, &runs_dir, pool, threads)?;
+    let mut others = Vec::new();
+    for &r in resolutions {
+        others.push(run(&case, "sph", Some(r), &runs_dir, pool, threads)?);
+        others.push(run(&case, "coupled", Some(r), &runs_dir, pool, threads)?);
+    }
+    let (names, bdata) = probes(&bem.dir)?;
+    let t_bem_end = bdata.last().map_or(0.0, |r| r[0] / ts);
+    let window = (0.0, T_COMPARE.min(t_bem_end));
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# Focused wave packet (Section 3.3): BEM, SPH and coupled\n"
+    );
+    let _ = writeln!(md, "Case `cases/packet.toml` (the experiment's records are not available: the runs are compared with the BEM, not with Dommermuth et al. 1988). eps_R is eq. (B.3) against the BEM on each probe record over t sqrt(g/H) in [{:.1}, {:.1}]. BEM: {} ({} nodes, {} steps, {:.1} s wall time on {} threads).\n",
+        window.0, window.1, bem.summary.status, bem.summary.nodes.unwrap_or(0), bem.summary.steps, bem.summary.wall_time, bem.summary.threads);
+    let mut header =
+        String::from("| run | H/dx | particles | nodes | wall time (s) | threads | status |");
+    let mut rule = String::from("|---|---|---|---|---|---|---|");
+    let mut csv = String::from("run,resolution,particles,nodes,wall_time,threads");
+    for n in &names[1..] {
+        let _ = write!(header, " eps_R {n} |");
+        rule.push_str("---|");
+        let _ = write!(csv, ",eps_R_{n}");
+    }
+    header.push_str(" mean eps_R |");
+    rule.push_str("---|");
+    csv.push_str(",eps_R_mean\n");
+    let _ = writeln!(md, "{header}\n{rule}");
+    let mut data = Vec::new();
+    for r in &others {
+        let (_, d) = probes(&r.dir)?;
+        let eps: Vec<Real> = (1..names.len())
+            .map(|j| relative_error(&column(&d, j, ts), &column(&bdata, j, ts), Some(window)))
+            .collect();
+        let mean = eps.iter().sum::<Real>() / eps.len().max(1) as Real;
+        let s = &r.summary;
+        let _ = write!(
+            md,
+            "| {} | {} | {} | {} | {:.1} | {} | {} |",
+            r.label,
+            s.resolution,
+            s.particles.unwrap_or(0),
+            s.nodes.map_or("-".into(), |n| n.to_string()),
+            s.wall_time,
+            s.threads,
+            s.status
+        );
+        let _ = write!(
+            csv,
+            "{},{},{},{},{},{}",
+            r.label,
+            s.resolution,
+            s.particles.unwrap_or(0),
+            s.nodes.unwrap_or(0),
+            s.wall_time,
+            s.threads
+        );
+        for e in &eps {
+            let _ = write!(md, " {e:.3} |");
+            let _ = write!(csv, ",{e}");
+        }
+        let _ = writeln!(md, " {mean:.3} |");
+        let _ = writeln!(csv, ",{mean}");
+        data.push(d);
+    }
+    let _ = writeln!(md);
+    for &r in resolutions {
+        let find = |s: &str| others.iter().find(|x| x.label == format!("{s}_{r}"));
+        if let (Some(a), Some(b)) = (find("sph"), find("coupled")) {
+            let _ = writeln!(
+                md,
+                "Speed-up at H/dx = {r}: pure SPH {:.1} s / coupled {:.1} s = {:.2} (same machine, {} and {} threads, runs made one after the other by this report unless reused).",
+                a.summary.wall_time,
+                b.summary.wall_time,
+                a.summary.wall_time / b.summary.wall_time,
+                a.summary.threads,
+                b.summary.threads
+            );
+            if let Some(m) = b.summary.extra.get("mass_balance_relative") {
+                let _ = writeln!(md, "\nCoupled H/dx = {r}: largest |mass in - SPH mass change| over the largest |mass in| = {m}.");
+            }
+        }
+    }
+    // Fig. 13: one figure per probe.
+    let fig_dir = out.join("figures");
+    std::fs::create_dir_all(&fig_dir)?;
+    for j in 1..names.len() {
+        let mut series = vec![Series {
+            label: "BEM".into(),
+            points: bdata.iter().map(|r| (r[0] / ts, r[j] / h)).collect(),
+            colour: 0,
+            dashed: true,
+        }];
+        for (k, (r, d)) in others.iter().zip(&data).enumerate() {
+            series.push(Series {
+                label: r.label.clone(),
+                points: d
+                    .iter()
+                    .filter(|row| row[j].is_finite())
+                    .map(|row| (row[0] / ts, row[j] / h))
+                    .collect(),
+                colour: k + 1,
+                dashed: false,
+            });
+        }
+        line_figure(
+            &fig_dir.join(format!("probe_{}", names[j])),
+            &format!("probe {} (Fig. 13)", names[j]),
+            "t sqrt(g/H)",
+            "eta/H",
+            &series,
+            false,
+        )?;
+    }
+    // Fig. 15 left: the free surfaces at the last snapshot time each run reached.
+    let mut series = Vec::new();
+    let mut when = String::new();
+    for (k, r) in std::iter::once(&bem).chain(&others).enumerate() {
+        let sdir = r.dir.join("surface");
+        let Ok(rd) = std::fs::read_dir(&sdir) else {
+            continue;
+        };
+        let mut files: Vec<(Real, PathBuf)> = rd
+            .filter_map(|e| e.ok())
+            .filter_map(|e| {
+                let p = e.path();
+                let t: Real = p.file_stem()?.to_str()?.parse().ok()?;
+                Some((t, p))
+            })
+            .collect();
+        files.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some((t, p)) = files.last() {
+            let (_, rows) = read_csv(p)?;
+            let _ = write!(when, "{} at t sqrt(g/H) = {:.2}; ", r.label, t / ts);
+            series.push(Series {
+                label: format!("{} t={:.2}", r.label, t / ts),
+                points: rows
+                    .iter()
+                    .filter(|r| r[1].is_finite() && r[0] > 6.0 * h)
+                    .map(|r| (r[0] / h, r[1] / h))
+                    .collect(),
+                colour: k,
+                dashed: k == 0,
+            });
+        }
+    }
+    line_figure(
+        &fig_dir.join("surface_at_plunge"),
+        "free surface at the plunge (Fig. 15 left)",
+        "x/H",
+        "eta/H",
+        &series,
+        false,
+    )?;
+    let _ = writeln!(md, "\nFigures: `figures/probe_P*.png` (Fig. 13), `figures/surface_at_plunge.png` (Fig. 15 left: {when}). Not drawn: the vorticity after the plunge (Fig. 15 right).");
+    write_atomic(&out.join("packet.md"), md.as_bytes())?;
+    write_atomic(&out.join("packet.csv"), csv.as_bytes())?;
+    println!("{}", out.join("packet.md").display());
+    Ok(())
+}
