@@ -21,6 +21,7 @@ ramp = 2.27            # s, two periods
 resolution = 20
 [bem]
 nodes_per_wavelength = 30
+steps_per_period = 30   # the BEM time error is below its mesh error from 30 (bem crate docs)
 [coupling]
 x_c = 3.0
 overlap = 1.0
@@ -104,7 +105,7 @@ fn overlap_follows_the_bem_mass_balances_and_the_reflection_passes() {
     // The wave did arrive: the BEM's elevation in the zone is the generated one.
     assert!(max_eta_bem > 0.7 * a, "BEM wave {max_eta_bem}");
     // Tolerances, from the values measured on this test (commit message and report):
-    // elevation 0.166 A, velocity rms 0.011 A omega, mass balance 0.025, with a margin of
+    // elevation 0.161 A, velocity rms 0.011 A omega, mass balance 0.029, with a margin of
     // about 1.5 (elevation), 10 (velocity: the second half of the zone is still weighted
     // up to 0.95 toward the BEM) and 2 (mass). They can fail: without the relaxation,
     // the depth-averaged wall alone makes, by Biesel's piston function, a wave of
