@@ -93,10 +93,23 @@ fn run(
     })
 }
 
-/// Probe records of a run: (names, t, columns).
+/// A CSV file of this program as (names, rows) ([`read_csv`] gives columns).
+fn csv_rows(p: &Path) -> Result<(Vec<String>, Vec<Vec<Real>>)> {
+    let (names, cols) = read_csv(p).with_context(|| format!("reading {}", p.display()))?;
+    let n = cols.first().map_or(0, Vec::len);
+    let rows = (0..n)
+        .map(|i| {
+            cols.iter()
+                .map(|c| c.get(i).copied().unwrap_or(Real::NAN))
+                .collect()
+        })
+        .collect();
+    Ok((names, rows))
+}
+
+/// Probe records of a run: (names, rows t, eta...).
 fn probes(dir: &Path) -> Result<(Vec<String>, Vec<Vec<Real>>)> {
-    let p = dir.join("probes.csv");
-    read_csv(&p).with_context(|| format!("reading {}", p.display()))
+    csv_rows(&dir.join("probes.csv"))
 }
 
 fn column(data: &[Vec<Real>], j: usize, ts: Real) -> Signal {
@@ -254,7 +267,7 @@ pub fn packet(
             .collect();
         files.sort_by(|a, b| a.0.total_cmp(&b.0));
         if let Some((t, p)) = files.last() {
-            let (_, rows) = read_csv(p)?;
+            let (_, rows) = csv_rows(p)?;
             let _ = write!(when, "{} at t sqrt(g/H) = {:.2}; ", r.label, t / ts);
             series.push(Series {
                 label: format!("{} t={:.2}", r.label, t / ts),
@@ -268,14 +281,18 @@ pub fn packet(
             });
         }
     }
-    line_figure(
-        &fig_dir.join("surface_at_plunge"),
-        "free surface at the plunge (Fig. 15 left)",
-        "x/H",
-        "eta/H",
-        &series,
-        false,
-    )?;
+    // An empty or degenerate figure would make plotters search for tick marks forever.
+    series.retain(|s| s.points.len() >= 2);
+    if !series.is_empty() {
+        line_figure(
+            &fig_dir.join("surface_at_plunge"),
+            "free surface at the plunge (Fig. 15 left)",
+            "x/H",
+            "eta/H",
+            &series,
+            false,
+        )?;
+    }
     let _ = writeln!(md, "\nFigures: `figures/probe_P*.png` (Fig. 13), `figures/surface_at_plunge.png` (Fig. 15 left: {when}). Not drawn: the vorticity after the plunge (Fig. 15 right).");
     write_atomic(&out.join("packet.md"), md.as_bytes())?;
     write_atomic(&out.join("packet.csv"), csv.as_bytes())?;
