@@ -204,12 +204,19 @@ pub fn packet(
     for &r in resolutions {
         let find = |s: &str| others.iter().find(|x| x.label == format!("{s}_{r}"));
         if let (Some(a), Some(b)) = (find("sph"), find("coupled")) {
+            // Per unit of simulated time: a run may have stopped early.
+            let (ca, cb) = (
+                a.summary.wall_time / a.summary.t_end.max(1e-12),
+                b.summary.wall_time / b.summary.t_end.max(1e-12),
+            );
             let _ = writeln!(
                 md,
-                "Speed-up at H/dx = {r}: pure SPH {:.1} s / coupled {:.1} s = {:.2} (same machine, {} and {} threads, runs made one after the other by this report unless reused).",
+                "Speed-up at H/dx = {r}: pure SPH {:.1} s for t sqrt(g/H) = {:.1}, coupled {:.1} s for {:.1}: wall time per simulated second {ca:.1} / {cb:.1} = {:.2} ({} and {} threads; runs reused from earlier sessions are only comparable if made under the same load).",
                 a.summary.wall_time,
+                a.summary.t_end / ts,
                 b.summary.wall_time,
-                a.summary.wall_time / b.summary.wall_time,
+                b.summary.t_end / ts,
+                ca / cb,
                 a.summary.threads,
                 b.summary.threads
             );
