@@ -514,3 +514,59 @@ fn unstable_run_stops_with_a_diagnosis_and_keeps_its_files() {
     );
     std::fs::remove_dir_all(&out).ok();
 }
+
+#[test]
+fn coupled_run_writes_the_contract_and_needs_a_coupling_table() {
+    let out = scratch("coupled");
+    let st = nwt()
+        .args([
+            "run",
+            "packet",
+            "--solver",
+            "coupled",
+            "--resolution",
+            "10",
+            "--t-end",
+            "0.1",
+            "--threads",
+            "1",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    assert_eq!(summary["solver"], "coupled");
+    assert_eq!(summary["status"], "completed");
+    assert_eq!(
+        summary["particles"], 800,
+        "SPH from x_c = 8 H to 16 H at H/dx = 10"
+    );
+    assert!(summary["nodes"].as_u64().is_some_and(|n| n > 100));
+    assert!(summary.get("mass_balance_relative").is_some());
+    let energy = std::fs::read_to_string(out.join("energy.csv")).expect("energy");
+    assert!(
+        energy.starts_with("t,kinetic,potential,total,mass,mass_in,mass_change,area_change,wall_x"),
+        "{}",
+        energy.lines().next().unwrap_or_default()
+    );
+    let _ = std::fs::remove_dir_all(&out);
+    // A case without [coupling] is refused before anything is written.
+    let out = scratch("uncoupled");
+    let st = nwt()
+        .args(["run", "standing_wave", "--solver", "coupled", "--out"])
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert_eq!(st.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&st.stderr);
+    assert!(err.contains("[coupling]"), "{err}");
+    assert!(!out.join("summary.json").exists());
+}
