@@ -115,6 +115,15 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
             p(c.t());
         }
     }
+    if let Some((x, tb)) = c.bem_stopped {
+        if status == "completed" {
+            status = format!(
+                "completed (the BEM overturned in its sponge at x/H = {:.3}, t sqrt(g/H) = {:.3}; the SPH went on alone behind a wall brought to rest)",
+                x / case.depth(),
+                tb / case.time_scale()
+            );
+        }
+    }
     let wall = start.elapsed().as_secs_f64();
     let h = case.depth();
     let mut extra = serde_json::Map::new();
@@ -126,6 +135,10 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         "moving wall: a piston ghost wall at x_c + X(t), dX/dt = the BEM's depth-averaged velocity at the wall; velocities relaxed toward the BEM's in [x_c, x_c + L_o] (Jacobsen et al. 2012 weight)".into(),
     );
     put("x_c", c.spec.x_c.into());
+    if let Some((x, tb)) = c.bem_stopped {
+        put("bem_stopped_x", x.into());
+        put("bem_stopped_t", tb.into());
+    }
     put("overlap", c.spec.overlap.into());
     put("bem_beach_length", c.spec.beach_length.into());
     put(

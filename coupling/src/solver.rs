@@ -65,6 +65,10 @@ pub struct Coupled {
     pub bem_time: Real,
     /// Wall time spent in the SPH (s).
     pub sph_time: Real,
+    /// Where and when (m, s) the BEM overturned in its sponge beyond the overlap, if it
+    /// did: from then on the SPH goes on alone (see [`Coupled::step`]).
+    pub bem_stopped: Option<(Real, Real)>,
+    stop_at: Real,
     flow: Flow,
     prev_nodes: Vec<Vec2>,
     prev_t: Real,
@@ -150,6 +154,11 @@ impl Coupled {
             .paddle
             .map(|p| p.body)
             .ok_or_else(|| CouplingError::Case("the SPH tank was built without its wall".into()))?;
+        // The moving wall is driven by the BEM, not by a smooth law, and the particles
+        // next to it are left free (see `relax`): under the steep crests of the packet a
+        // particle may sit a fraction of dx behind the face for a step while the ghosts'
+        // pressure pushes it back; half a spacing is tolerated, more is an instability.
+        sph.guards.behind_paddle = 0.5 * dx;
         let track = PistonTrack::default();
         sph.eval.ghosts.bodies[paddle_body as usize].motion = BodyMotion::Track(track);
         let bcase = bem_case(case, &spec);
@@ -196,6 +205,8 @@ impl Coupled {
             area0: 0.0,
             bem_time: 0.0,
             sph_time: 0.0,
+            bem_stopped: None,
+            stop_at: Real::INFINITY,
             flow,
             columns,
             paddle_body,
@@ -265,20 +276,68 @@ impl Coupled {
 
     /// One SPH step (advancing the BEM first if the step would leave its window),
     /// then the relaxation of the overlap zone and the mass bookkeeping.
+    ///
+    /// If the BEM overturns in its sponge (beyond x_c + L_o, where the coupling does
+    /// not use it), the BEM cannot go on, but the SPH can: the wall is brought to rest
+    /// over one BEM step (constant deceleration) and then held, the relaxation is
+    /// switched off, and the mass through the boundary is the wall's own flux. This is
+    /// a closed SPH tank from then on: waves the paddle sends later are missing. An
+    /// overturning inside [0, x_c + L_o] is an error.
     pub fn step(&mut self) -> Result<(), CouplingError> {
         let eps = 1e-9 * self.sph.dt;
-        while self.sph.t + self.sph.dt > self.window.b.t + eps {
-            self.advance_bem()?;
+        while self.bem_stopped.is_none() && self.sph.t + self.sph.dt > self.window.b.t + eps {
+            match self.advance_bem() {
+                Err(CouplingError::BemOverturned { x, t })
+                    if x > self.spec.x_c + self.spec.overlap =>
+                {
+                    self.bem_stopped = Some((x, t));
+                    let t0 = self.sph.t;
+                    let (x0, u0, _) = self.track.at(t0);
+                    let dt = self.bem.dt;
+                    self.track = PistonTrack {
+                        t0,
+                        x0,
+                        u0,
+                        a: -u0 / dt,
+                    };
+                    self.stop_at = t0 + dt;
+                    self.sph.eval.ghosts.bodies[self.paddle_body as usize].motion =
+                        BodyMotion::Track(self.track);
+                }
+                r => r?,
+            }
+        }
+        if self.bem_stopped.is_some() && self.sph.t >= self.stop_at - eps && self.track.a != 0.0 {
+            let (x0, _, _) = self.track.at(self.stop_at);
+            self.track = PistonTrack {
+                t0: self.stop_at,
+                x0,
+                u0: 0.0,
+                a: 0.0,
+            };
+            self.sph.eval.ghosts.bodies[self.paddle_body as usize].motion =
+                BodyMotion::Track(self.track);
         }
         let start = std::time::Instant::now();
         let t0 = self.sph.t;
+        let (xw0, _, _) = self.track.at(t0);
         self.sph.step();
         let t1 = self.sph.t;
-        self.relax();
-        // Q(x_c, t) is linear in t inside the window: the trapezoid is exact.
-        let xc = self.spec.x_c;
-        let q = 0.5 * (self.window.flux_at(xc, t0) + self.window.flux_at(xc, t1));
-        self.mass_in += self.rho0 * q * (t1 - t0);
+        if self.bem_stopped.is_none() {
+            self.relax();
+            // Q(x_c, t) is linear in t inside the window: the trapezoid is exact.
+            let xc = self.spec.x_c;
+            let q = 0.5 * (self.window.flux_at(xc, t0) + self.window.flux_at(xc, t1));
+            self.mass_in += self.rho0 * q * (t1 - t0);
+        } else {
+            // The wall's swept volume, at the SPH's elevation 3h from the wall.
+            let (xw1, _, _) = self.track.at(t1);
+            let field = self.sph_field();
+            let eta = field
+                .elevation(xw1 + self.sph.eval.kernel.support)
+                .unwrap_or(0.0);
+            self.mass_in += self.rho0 * (xw1 - xw0) * (self.depth + eta);
+        }
         self.sph_time += start.elapsed().as_secs_f64();
         Ok(())
     }
@@ -337,7 +396,12 @@ impl Coupled {
     pub fn bem_eta(&self, x: Real) -> Real {
         let t = self.sph.t;
         let (ta, tb) = (self.prev_t, self.bem.t);
-        let w = if tb > ta { (t - ta) / (tb - ta) } else { 1.0 };
+        // Clamped: after a stop of the BEM its last surface is kept.
+        let w = if tb > ta {
+            ((t - ta) / (tb - ta)).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
         (1.0 - w) * bem::surface::elevation_at(&self.prev_nodes, x) + w * self.bem.eta_at(x)
     }
 
