@@ -135,6 +135,10 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         "moving wall: a piston ghost wall at x_c + X(t), dX/dt = the BEM's depth-averaged velocity at the wall; velocities relaxed toward the BEM's in [x_c, x_c + L_o] (Jacobsen et al. 2012 weight)".into(),
     );
     put("x_c", c.spec.x_c.into());
+    put(
+        "particles_pushed_back_in_front_of_the_wall",
+        c.pushed_back.into(),
+    );
     if let Some((x, tb)) = c.bem_stopped {
         put("bem_stopped_x", x.into());
         put("bem_stopped_t", tb.into());

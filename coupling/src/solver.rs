@@ -69,6 +69,8 @@ pub struct Coupled {
     /// did: from then on the SPH goes on alone (see [`Coupled::step`]).
     pub bem_stopped: Option<(Real, Real)>,
     stop_at: Real,
+    /// Particles put back in front of the moving wall so far (see `keep_in_front`).
+    pub pushed_back: u64,
     flow: Flow,
     prev_nodes: Vec<Vec2>,
     prev_t: Real,
@@ -156,8 +158,10 @@ impl Coupled {
             .ok_or_else(|| CouplingError::Case("the SPH tank was built without its wall".into()))?;
         // The moving wall is driven by the BEM, not by a smooth law, and the particles
         // next to it are left free (see `relax`): under the steep crests of the packet a
-        // particle may sit a fraction of dx behind the face for a step while the ghosts'
-        // pressure pushes it back; half a spacing is tolerated, more is an instability.
+        // surface particle, faster than the depth-averaged wall, can overtake it when it
+        // retreats. Such particles are put back in front of the face after each step
+        // (`keep_in_front`, counted in `pushed_back`); the guard then only catches what
+        // the push cannot explain.
         sph.guards.behind_paddle = 0.5 * dx;
         let track = PistonTrack::default();
         sph.eval.ghosts.bodies[paddle_body as usize].motion = BodyMotion::Track(track);
@@ -207,6 +211,7 @@ impl Coupled {
             sph_time: 0.0,
             bem_stopped: None,
             stop_at: Real::INFINITY,
+            pushed_back: 0,
             flow,
             columns,
             paddle_body,
@@ -323,6 +328,7 @@ impl Coupled {
         let (xw0, _, _) = self.track.at(t0);
         self.sph.step();
         let t1 = self.sph.t;
+        self.keep_in_front();
         if self.bem_stopped.is_none() {
             self.relax();
             // Q(x_c, t) is linear in t inside the window: the trapezoid is exact.
@@ -340,6 +346,22 @@ impl Coupled {
         }
         self.sph_time += start.elapsed().as_secs_f64();
         Ok(())
+    }
+
+    /// Puts any particle behind the moving wall's face (local x < X) back to a
+    /// quarter spacing in front of it, with at least the wall's velocity.
+    fn keep_in_front(&mut self) {
+        let (xw, uw, _) = self.track.at(self.sph.t);
+        let front = xw + 0.25 * self.sph.dx;
+        let mut n = 0;
+        for (r, u) in self.sph.state.r.iter_mut().zip(self.sph.state.u.iter_mut()) {
+            if r.x < xw {
+                r.x = front;
+                u.x = u.x.max(uw);
+                n += 1;
+            }
+        }
+        self.pushed_back += n;
     }
 
     /// u <- w u_BEM + (1 - w) u in the overlap zone, w = Jacobsen's weight times a
