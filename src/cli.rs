@@ -221,6 +221,9 @@ pub enum ReportKind {
     Table,
     /// The extreme and stiff cases of cases/extreme/, coarse and short: how each ended (Markdown + CSV).
     Stability,
+    /// The focused packet with BEM, SPH and coupled at H/dx = 25, 50, 100, 200 up to
+    /// --max-resolution (Figs. 13 and 15, eps_R and wall time).
+    Packet,
 }
 
 /// The folder of the bundled cases.
@@ -375,7 +378,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 SolverChoice::Sph if case.sph.is_none() => {
                     Some("the case has no [sph] section: add one to run it with --solver sph")
                 }
-                SolverChoice::Coupled => Some("the coupled solver is not built yet (issue 5)"),
+                SolverChoice::Coupled if case.coupling.is_none() => Some(
+                    "the case has no [coupling] table (x_c, overlap, beach_length): it cannot be run coupled",
+                ),
+                SolverChoice::Coupled if case.sph.is_none() => {
+                    Some("the case has no [sph] section: the coupled near field needs one")
+                }
                 _ => None,
             };
             if let Some(why) = scene_error {
@@ -492,6 +500,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 ReportKind::Stability => {
                     let out = out.unwrap_or_else(|| PathBuf::from("reports/stability"));
                     crate::stability::report(&out, &pool, n)?;
+                }
+                ReportKind::Packet => {
+                    let out = out.unwrap_or_else(|| PathBuf::from("reports/packet"));
+                    let res: Vec<u32> = [25, 50, 100, 200]
+                        .into_iter()
+                        .filter(|&r| r <= max_resolution)
+                        .collect();
+                    crate::packet_report::packet(&out, &pool, n, &res)?;
                 }
             }
             Ok(ExitCode::SUCCESS)

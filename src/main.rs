@@ -2,6 +2,7 @@
 
 mod cli;
 mod compare;
+mod packet_report;
 mod plot;
 mod report;
 mod resume;

@@ -121,7 +121,18 @@ pub fn run_controlled(
                 )
             })?
         }
-        SolverChoice::Coupled => anyhow::bail!("--solver coupled is not built yet (issue 5)"),
+        SolverChoice::Coupled => {
+            // The coupled run has no checkpoint yet: --checkpoint-every and Ctrl-C
+            // apply to the SPH and the BEM runs (a killed coupled run keeps its whole files).
+            let opts = coupling::RunOptions {
+                threads,
+                progress: Some(progress),
+                ..Default::default()
+            };
+            let r = pool.install(|| coupling::run_case(case, &opts, out));
+            bar.finish_and_clear();
+            r.with_context(|| format!("running {} coupled (BEM + SPH)", case.name))?
+        }
     };
     if ctl.verbose {
         println!("{}", crate::report::closing_paragraph(&summary, out));

@@ -233,6 +233,7 @@ fn still_control(
     match still.wavemaker.as_mut() {
         Some(WavemakerSpec::Piston(p)) => p.stroke = 0.0,
         Some(WavemakerSpec::Flap(f)) => f.stroke = 0.0,
+        Some(WavemakerSpec::Packet(p)) => p.focus_amplitude = 0.0,
         None => {}
     }
     still.output.t_end = reached.t_end;

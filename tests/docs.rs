@@ -34,7 +34,7 @@ fn walk(prefix: &str, v: &serde_json::Value, out: &mut BTreeSet<String>) {
 }
 
 /// Cases that between them set every optional key (each enum variant once).
-const FULL: [&str; 2] = [
+const FULL: [&str; 3] = [
     r#"
 name = "a"
 description = "b"
@@ -73,6 +73,31 @@ period = 1.1
 [initial.standing_wave]
 amplitude = 0.01
 wavelength = 2.0
+[output]
+t_end = 1.0
+interval = 0.1
+"#,
+    r#"
+[tank]
+depth = 1.0
+length = 16.0
+[wavemaker.packet]
+components = 32
+f_min = 0.15
+f_max = 0.3
+focus_x = 12.0
+focus_t = 16.6
+focus_amplitude = 0.15
+spectrum = "constant_amplitude"
+ramp = 1.6
+[coupling]
+x_c = 8.0
+overlap = 1.5
+beach_length = 5.0
+beach_strength = 4.0
+sample_dx = 0.1
+sample_levels = 12
+max_travel = 0.5
 [output]
 t_end = 1.0
 interval = 0.1

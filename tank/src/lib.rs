@@ -12,6 +12,7 @@ pub mod checkpoint;
 pub mod math;
 pub mod metrics;
 pub mod output;
+pub mod packet;
 pub mod theory;
 pub mod vtk;
 pub mod wavemaker;
