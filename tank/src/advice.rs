@@ -28,7 +28,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use crate::case::{BemParams, Case, InitialCondition, SphParams};
+use crate::case::{BemParams, Case, InitialCondition, SphParams, WavemakerSpec};
 use crate::math::{Real, PI};
 use crate::theory::{self, Regime};
 use crate::wavemaker::Wavemaker;
@@ -72,6 +72,8 @@ pub const WARNING_CODES: &[&str] = &[
     "low-sound-speed",
     "breaking-bem",
     "no-sph-parameters",
+    "short-overlap",
+    "breaking-outside-sph",
 ];
 
 /// Which solver the case is to be run with.
@@ -516,6 +518,9 @@ pub fn advise(case: &Case, solver: Solver, costs: Option<&Costs>) -> Advice {
         if let Some(w) = &wave {
             breaking_warning(case, w, &mut warnings);
         }
+    }
+    if solver == Solver::Coupled {
+        coupling_warnings(case, wave.as_ref(), &mut warnings);
     }
 
     Advice {
@@ -1137,6 +1142,64 @@ fn breaking_warning(case: &Case, w: &WaveQuantities, out: &mut Vec<Warning>) {
     });
 }
 
+/// The overlap zone is shorter than [`OVERLAP_WAVELENGTHS_MIN`] of the
+/// (characteristic or central) wavelength; the packet's focus lies outside the SPH
+/// domain beyond the overlap.
+fn coupling_warnings(case: &Case, wave: Option<&WaveQuantities>, out: &mut Vec<Warning>) {
+    let Some(c) = &case.coupling else {
+        return;
+    };
+    let h = case.depth();
+    if let Some(w) = wave.filter(|w| w.wavelength.is_finite() && w.wavelength > 0.0) {
+        let min = OVERLAP_WAVELENGTHS_MIN * w.wavelength;
+        if c.overlap < min {
+            out.push(Warning {
+                code: "short-overlap",
+                message: format!(
+                    "the overlap zone L_o = {} m is {}% of the wavelength lambda = {} m (lambda/H = {})",
+                    num(c.overlap),
+                    num(100.0 * c.overlap / w.wavelength),
+                    num(w.wavelength),
+                    num(w.wavelength / h)
+                ),
+                reason: format!(
+                    "the relaxation zone blends the SPH's velocities into the BEM's over L_o;                      over less than {OVERLAP_WAVELENGTHS_MIN} of a wavelength the weight changes                      within half a wave and the zone reflects part of it (Jacobsen et al. 2012                      use zones of one to two wavelengths; DESIGN section 6)"
+                ),
+                fix: format!(
+                    "coupling.overlap = {} (half a wavelength), moving coupling.x_c = {} if the                      SPH domain should keep its end",
+                    num(min),
+                    num((c.x_c - (min - c.overlap)).max(0.0))
+                ),
+            });
+        }
+    }
+    if let Some(WavemakerSpec::Packet(p)) = &case.wavemaker {
+        let (lo, hi) = (c.x_c + c.overlap, case.tank.length);
+        if !(p.focus_x > lo && p.focus_x < hi) {
+            out.push(Warning {
+                code: "breaking-outside-sph",
+                message: format!(
+                    "the packet focuses (and is made to break) at x_b = {} m, outside the SPH                      domain beyond the overlap zone ({} m to {} m)",
+                    num(p.focus_x),
+                    num(lo),
+                    num(hi)
+                ),
+                reason: "the coupled tank gives the breaking wave to the SPH: the BEM cannot go                          past an overturning crest, and in the overlap zone the SPH is held to                          the BEM's flow (the paper's Section 3.3 and conclusion)"
+                    .into(),
+                fix: format!(
+                    "coupling.x_c below {} m (x_b minus the overlap, minus a wavelength of                      margin), or the focus inside ({} m, {} m)",
+                    num(p.focus_x - c.overlap - wave.map_or(h, |w| w.wavelength)),
+                    num(lo),
+                    num(hi)
+                ),
+            });
+        }
+    }
+}
+
+/// The shortest overlap zone, in wavelengths, before `short-overlap` warns.
+pub const OVERLAP_WAVELENGTHS_MIN: Real = 0.5;
+
 /// A number with four significant digits, in plain or exponent form.
 fn num(x: Real) -> String {
     if !x.is_finite() {
@@ -1408,6 +1471,45 @@ pub fn render_table(advice: &Advice) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The packet of cases/packet.toml (central wavelength 3.04 H) in a coupled tank.
+    fn coupled_packet(x_c: Real, overlap: Real) -> Case {
+        let text = format!(
+            "[tank]\ndepth = 1.0\nlength = 16.0\n[wavemaker.packet]\nfocus_x = 12.0\nfocus_t = 16.602\n\
+             focus_amplitude = 0.1575\nramp = 1.5964\n[sph]\nresolution = 25\n[bem]\n\
+             [coupling]\nx_c = {x_c}\noverlap = {overlap}\nbeach_length = 5.0\n\
+             [output]\nt_end = 19.157\ninterval = 0.03\n"
+        );
+        let c = Case::parse(&text, "coupled.toml", &[]).expect("parses");
+        c.validate("coupled.toml").expect("valid");
+        c
+    }
+
+    #[test]
+    fn coupled_warnings_fire_on_their_cases_only() {
+        let codes = |c: &Case| advise(c, Solver::Coupled, None).codes();
+        // An overlap of two wavelengths before a focus well inside the SPH: silent.
+        let good = codes(&coupled_packet(4.0, 6.1));
+        assert!(
+            !good.contains(&"short-overlap") && !good.contains(&"breaking-outside-sph"),
+            "{good:?}"
+        );
+        // A third of a wavelength: short.
+        let short = codes(&coupled_packet(8.0, 1.0));
+        assert!(short.contains(&"short-overlap"), "{short:?}");
+        assert!(!short.contains(&"breaking-outside-sph"), "{short:?}");
+        // The focus (12 H) inside the overlap zone [11, 13]: outside the free SPH domain.
+        let outside = codes(&coupled_packet(11.0, 2.0));
+        assert!(outside.contains(&"breaking-outside-sph"), "{outside:?}");
+        // The same case run with the SPH or the BEM alone has no coupled warnings.
+        for solver in [Solver::Sph, Solver::Bem] {
+            let other = advise(&coupled_packet(11.0, 1.0), solver, None).codes();
+            assert!(
+                !other.contains(&"short-overlap") && !other.contains(&"breaking-outside-sph"),
+                "{other:?}"
+            );
+        }
+    }
 
     #[test]
     fn number_format() {
