@@ -634,6 +634,13 @@ fn warnings_are_complete() {
         &["sph.c0_factor=5", "sph.resolution=50", "tank.length=3"],
     ));
     cases.push(table_case("DW_01", &["wavemaker.flap.stroke=0.36"]));
+    // A coupled packet whose overlap (0.5 m) is a sixth of the wavelength and whose
+    // focus (12 m) lies inside the overlap zone [11.5, 12]: the two coupled warnings.
+    let coupled = "[tank]\ndepth = 1.0\nlength = 16.0\n[wavemaker.packet]\nfocus_x = 12.0\n\
+                   focus_t = 16.602\nfocus_amplitude = 0.1575\nramp = 1.5964\n[sph]\n\
+                   resolution = 25\n[bem]\n[coupling]\nx_c = 11.5\noverlap = 0.5\n\
+                   beach_length = 5.0\n[output]\nt_end = 19.157\ninterval = 0.03\n";
+    cases.push(Case::parse(coupled, "coupled.toml", &[]).expect("coupled case"));
     let mut seen = std::collections::BTreeSet::new();
     for case in &cases {
         for solver in [Solver::Sph, Solver::Bem, Solver::Coupled] {
