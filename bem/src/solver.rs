@@ -632,15 +632,7 @@ impl Simulation {
     /// Restores the state written by [`Simulation::write_checkpoint`] into a
     /// simulation set up from the same case.
     pub fn read_checkpoint(&mut self, d: &mut Decoder) -> Result<(), CheckpointError> {
-        let t = d.f64()?;
-        let steps = d.u64()?;
-        let dt = d.f64()?;
-        if dt.to_bits() != self.dt.to_bits() {
-            return Err(d.invalid(format!(
-                "time step {dt} s, but the case gives {} s",
-                self.dt
-            )));
-        }
+        let (t, steps) = d.clock(self.dt)?;
         let nodes = d.vec2s()?;
         let phi = d.f64s()?;
         if nodes.len() != phi.len() || nodes.len() < 2 {

@@ -726,15 +726,7 @@ impl Solver {
         &mut self,
         d: &mut tank::checkpoint::Decoder,
     ) -> Result<(), tank::checkpoint::CheckpointError> {
-        let t = d.f64()?;
-        let steps = d.u64()?;
-        let dt = d.f64()?;
-        if dt.to_bits() != self.dt.to_bits() {
-            return Err(d.invalid(format!(
-                "time step {dt} s, but the case gives {} s",
-                self.dt
-            )));
-        }
+        let (t, steps) = d.clock(self.dt)?;
         let r = d.vec2s()?;
         let u = d.vec2s()?;
         let rho = d.f64s()?;

@@ -256,6 +256,18 @@ impl Decoder {
             })
         }
     }
+    /// Reads a solver's clock (time, steps, time step) and checks that the time
+    /// step is the one the case gives now: returns (t, steps).
+    pub fn clock(&mut self, dt_now: Real) -> Result<(Real, u64), CheckpointError> {
+        let t = self.f64()?;
+        let steps = self.u64()?;
+        let dt = self.f64()?;
+        if dt.to_bits() != dt_now.to_bits() {
+            return Err(self.invalid(format!("time step {dt} s, but the case gives {dt_now} s")));
+        }
+        Ok((t, steps))
+    }
+
     /// An error about this file.
     pub fn invalid(&self, reason: impl Into<String>) -> CheckpointError {
         CheckpointError::Invalid {
