@@ -133,7 +133,7 @@ fn load_case(path: &Path, opts: &CompareOptions, extra: &[String]) -> Result<Cas
 
 /// Runs `case` with `solver` into `dir`, unless `dir` holds a finished run of the
 /// same case and solver (its `report-case.json` is compared), which is reused.
-fn run_cached(
+pub(crate) fn run_cached(
     case: &Case,
     solver: SolverChoice,
     dir: &Path,

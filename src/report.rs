@@ -240,51 +240,10 @@ fn run_standing(
     pool: &rayon::ThreadPool,
     threads: usize,
 ) -> Result<StandingRun> {
-    std::fs::create_dir_all(out)?;
-    // A completed run of the same case (H/dx, amplitude, t_end, alpha in
-    // `report-key.txt`) in `out` is reused, so that a report can be extended (a
-    // larger --max-resolution) without redoing what it has.
+    // A run of the same case in `out` is reused (crate::compare::run_cached), so
+    // that a report can be extended (a larger --max-resolution) without redoing what it has.
     let sp = case.sph.as_ref().context("the standing wave has [sph]")?;
-    let amplitude = match &case.initial {
-        Some(tank::case::InitialCondition::StandingWave(w)) => w.amplitude,
-        None => 0.0,
-    };
-    let key = [sp.resolution, amplitude, case.output.t_end, sp.alpha];
-    let key_file = out.join("report-key.txt");
-    let previous: Option<Summary> = std::fs::read_to_string(out.join("summary.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str(&t).ok());
-    let same_case = std::fs::read_to_string(&key_file).is_ok_and(|t| {
-        let v: Vec<Real> = t
-            .split_whitespace()
-            .filter_map(|x| x.parse().ok())
-            .collect();
-        v.len() == key.len()
-            && v.iter()
-                .zip(&key)
-                .all(|(a, b)| (a - b).abs() <= 1e-9 * b.abs().max(1e-12))
-    });
-    let summary = match previous {
-        Some(s) if same_case && s.status == "completed" => {
-            eprintln!("  reusing {label} from {}", out.display());
-            s
-        }
-        _ => {
-            let opts = sph::run::RunOptions {
-                threads,
-                ..Default::default()
-            };
-            eprintln!("  running {label} ...");
-            let s = pool.install(|| sph::run::run_case(case, &opts, out))?;
-            let text = key
-                .iter()
-                .map(|v| format!("{v:e}"))
-                .collect::<Vec<_>>()
-                .join(" ");
-            write_atomic(&key_file, text.as_bytes())?;
-            s
-        }
-    };
+    let summary = crate::compare::run_cached(case, SolverChoice::Sph, out, pool, threads, label)?;
     let (_, cols) = read_csv(&out.join("energy.csv"))?;
     let (t, e) = (cols[0].clone(), cols[1].clone());
     let (_, pc) = read_csv(&out.join("probes.csv"))?;
