@@ -113,11 +113,23 @@ pub(crate) fn closing_paragraph(s: &Summary, out: &Path) -> String {
         _ => format!("{:.4} s per step", s.wall_time / (s.steps.max(1) as Real)),
     };
     let drifts = if s.particles.is_some() {
-        format!(
-            "mass drift {:.2e}, energy change {:.3e}",
-            get("mass_drift"),
-            get("energy_change")
-        )
+        match s.extra.get("paddle_work_m4_s2").and_then(|v| v.as_f64()) {
+            // With a paddle, E - E0 is to be read against the paddle's work W: the
+            // numerical viscosity keeps E - E0 below W; energy above W would be made
+            // by the scheme.
+            Some(w) => format!(
+                "mass drift {:.2e}, paddle work W = {w:.3e} m^4/s^2, E - E0 - W = {:.3e} m^4/s^2 at the end, \
+                 at most {:.3e} (energy made by the scheme if above 0)",
+                get("mass_drift"),
+                get("energy_minus_work_m4_s2"),
+                get("max_energy_above_work_m4_s2")
+            ),
+            None => format!(
+                "mass drift {:.2e}, energy change {:.3e}",
+                get("mass_drift"),
+                get("energy_change")
+            ),
+        }
     } else {
         format!(
             "largest volume drift {:.2e}, largest |E - E0 - W| {:.3e} m^4/s^2",

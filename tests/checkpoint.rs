@@ -129,6 +129,7 @@ fn resume_matches_uninterrupted(name: &str, args: &[&str]) {
         "max_speed_over_c0",
         "paddle_work_m4_s2",
         "max_energy_above_work_m4_s2",
+        "energy_minus_work_m4_s2",
         "max_abs_paddle_work_m4_s2",
         "mass_drift",
         "energy_change",

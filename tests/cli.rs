@@ -570,3 +570,44 @@ fn coupled_run_writes_the_contract_and_needs_a_coupling_table() {
     assert!(err.contains("[coupling]"), "{err}");
     assert!(!out.join("summary.json").exists());
 }
+
+/// A wave-maker run's closing paragraph reads E - E0 against the paddle's work, and
+/// summary.json carries both: the numerical viscosity can only take energy, so
+/// E - E0 - W is not positive beyond 1% of the largest |W| (the same bound the
+/// robustness tests use for the energy made by the scheme).
+#[test]
+fn wave_maker_run_reports_energy_against_paddle_work() {
+    let out = scratch("paddle-work");
+    let st = nwt()
+        .args([
+            "run",
+            "tests/cases/iw07_short.toml",
+            "--resolution",
+            "8",
+            "--t-end",
+            "1.0",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let text =
+        String::from_utf8_lossy(&st.stdout).to_string() + &String::from_utf8_lossy(&st.stderr);
+    assert!(
+        text.contains("paddle work W = "),
+        "closing paragraph: {text}"
+    );
+    assert!(text.contains("E - E0 - W = "), "closing paragraph: {text}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    let w = s["max_abs_paddle_work_m4_s2"].as_f64().expect("work");
+    let ew = s["energy_minus_work_m4_s2"].as_f64().expect("E - E0 - W");
+    assert!(w > 0.0, "the paddle did no work");
+    assert!(ew < 0.01 * w, "E - E0 - W = {ew} against |W| up to {w}");
+}

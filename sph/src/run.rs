@@ -316,6 +316,11 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         put(&mut extra, "paddle_work_m4_s2", solver.work.into());
         put(
             &mut extra,
+            "energy_minus_work_m4_s2",
+            (e1 - e0 - solver.work).into(),
+        );
+        put(
+            &mut extra,
             "max_energy_above_work_m4_s2",
             pr.max_excess.into(),
         );
