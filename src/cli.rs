@@ -272,6 +272,7 @@ fn with_t_end(mut case: Case, t_end: Option<f64>) -> Result<Case, CaseError> {
     if let Some(t) = t_end {
         case.output.t_end = t;
         case.output.snapshots.retain(|&s| s <= t);
+        case.output.particle_snapshots.retain(|&s| s <= t);
         case.validate("--t-end")?;
     }
     Ok(case)

@@ -126,6 +126,7 @@ fn load_case(path: &Path, opts: &CompareOptions, extra: &[String]) -> Result<Cas
     if let Some(t) = opts.t_end {
         set.push(format!("output.t_end={t}"));
         set.push(format!("output.snapshots=[{t}]"));
+        set.push("output.particle_snapshots=[]".to_owned());
     }
     set.extend_from_slice(extra);
     Ok(Case::load(path, &set)?)

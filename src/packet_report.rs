@@ -4,10 +4,14 @@
 //! against the BEM, up to t sqrt(g/H) = 51) and wall time per solver and
 //! resolution, with the coupled run's speed-up over the pure SPH.
 //!
+//! Also: the convergence at P8 (eps_R against the BEM per H/dx, its rate between
+//! successive resolutions, and eq. (B.2)'s C when three SPH resolutions are there),
+//! eps_R of the free surface near the focus at the last snapshot before the BEM
+//! stops (the paper's Fig. 14), and the vorticity of the SPH particles after the
+//! plunge (Fig. 15 right) from the case's `output.particle_snapshots`.
+//!
 //! Runs are kept in `<out>/runs/<solver>_<H/dx>` and reused when their
-//! summary.json exists (delete a folder to redo it). Not drawn: the vorticity
-//! after the plunge (Fig. 15 right); run the coupled case with `--vtk-every`
-//! for ParaView instead.
+//! summary.json exists (delete a folder to redo it).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -22,6 +26,46 @@ use crate::plot::{line_figure, Series};
 
 /// The end of the comparison window, t sqrt(g/H) (the paper's Fig. 13: breaking after it).
 const T_COMPARE: Real = 51.0;
+
+/// The probe of the paper's convergence analysis (Fig. 13, bottom right).
+const CONVERGENCE_PROBE: &str = "P8";
+
+/// "Near the focus" for the free-surface comparison (Fig. 14), x/H: from P6 to 2 H past
+/// the linear focus x_b = 12 H.
+const FOCUS_WINDOW: (Real, Real) = (10.0, 14.0);
+
+/// The snapshot times (s) of `dir/sub/*.csv`, sorted, with their files.
+fn snapshot_files(dir: &Path, sub: &str) -> Vec<(Real, PathBuf)> {
+    let Ok(rd) = std::fs::read_dir(dir.join(sub)) else {
+        return Vec::new();
+    };
+    let mut files: Vec<(Real, PathBuf)> = rd
+        .filter_map(|e| e.ok())
+        .filter_map(|e| {
+            let p = e.path();
+            let t: Real = p.file_stem()?.to_str()?.parse().ok()?;
+            Some((t, p))
+        })
+        .collect();
+    files.sort_by(|a, b| a.0.total_cmp(&b.0));
+    files
+}
+
+/// A free-surface snapshot as a signal of x (finite points, sorted).
+fn surface(p: &Path) -> Result<Signal> {
+    let (_, rows) = csv_rows(p)?;
+    let mut pts: Vec<(Real, Real)> = rows
+        .iter()
+        .filter(|r| r.len() >= 2 && r[0].is_finite() && r[1].is_finite())
+        .map(|r| (r[0], r[1]))
+        .collect();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    pts.dedup_by(|a, b| a.0 <= b.0);
+    Ok(Signal::new(
+        pts.iter().map(|p| p.0).collect(),
+        pts.iter().map(|p| p.1).collect(),
+    ))
+}
 
 struct Run {
     label: String,
@@ -300,7 +344,138 @@ pub fn packet(
             false,
         )?;
     }
-    let _ = writeln!(md, "\nFigures: `figures/probe_P*.png` (Fig. 13), `figures/surface_at_plunge.png` (Fig. 15 left: {when}). Not drawn: the vorticity after the plunge (Fig. 15 right).");
+    // Convergence at P8 (Fig. 13 bottom right) and the surface near the focus (Fig. 14).
+    let _ = writeln!(md, "\n## Convergence of the pure SPH\n");
+    let mut sph_runs: Vec<(&Run, &Vec<Vec<Real>>)> = others
+        .iter()
+        .zip(&data)
+        .filter(|(r, _)| r.summary.solver == "sph")
+        .collect();
+    sph_runs.sort_by(|a, b| a.0.summary.resolution.total_cmp(&b.0.summary.resolution));
+    if let Some(j) = names.iter().position(|n| n == CONVERGENCE_PROBE) {
+        let reference = column(&bdata, j, ts);
+        let eps: Vec<(Real, Real, Signal)> = sph_runs
+            .iter()
+            .map(|(r, d)| {
+                let f = column(d, j, ts);
+                (
+                    r.summary.resolution,
+                    relative_error(&f, &reference, Some(window)),
+                    f,
+                )
+            })
+            .collect();
+        let _ = writeln!(md, "At {CONVERGENCE_PROBE}, t sqrt(g/H) in [{:.1}, {:.1}] (the paper: C = 1.3 for H/dx = 25, 50, 100):\n", window.0, window.1);
+        let _ = writeln!(md, "| H/dx | eps_R against the BEM | rate from the previous H/dx, ln(eps_prev/eps)/ln(r/r_prev) |\n|---|---|---|");
+        for (i, (r, e, _)) in eps.iter().enumerate() {
+            let rate = if i > 0 {
+                let (rp, ep, _) = &eps[i - 1];
+                format!("{:.2}", (ep / e).ln() / (r / rp).ln())
+            } else {
+                "-".into()
+            };
+            let _ = writeln!(md, "| {r} | {e:.3} | {rate} |");
+        }
+        for w in eps.windows(3) {
+            let e21 = tank::metrics::l1_difference(&w[0].2, &w[1].2, Some(window));
+            let e32 = tank::metrics::l1_difference(&w[1].2, &w[2].2, Some(window));
+            let c = tank::metrics::convergence_rate_ratio(e21, e32, w[2].0 / w[1].0);
+            let _ = writeln!(md, "\nEq. (B.2) on H/dx = {}, {}, {}: eps_21 = {e21:.4e}, eps_32 = {e32:.4e} (m s), C = {c:.2}.", w[0].0, w[1].0, w[2].0);
+        }
+        if eps.len() < 3 {
+            let _ = writeln!(
+                md,
+                "\nEq. (B.2)'s self-convergence C needs three SPH resolutions; {} ran.",
+                eps.len()
+            );
+        }
+    }
+    // The free surface near the focus at the last snapshot the BEM reached.
+    let bem_snaps = snapshot_files(&bem.dir, "surface");
+    let t_stop = bem.summary.t_end;
+    if let Some((tsnap, bpath)) = bem_snaps
+        .iter()
+        .rev()
+        .find(|(t, _)| *t <= t_stop + 1e-9 && *t > 0.0)
+    {
+        let reference = surface(bpath)?;
+        let xr = (FOCUS_WINDOW.0 * h, FOCUS_WINDOW.1 * h);
+        let _ = writeln!(md, "\nFree surface near the focus, x/H in [{}, {}], at t sqrt(g/H) = {:.2} (the BEM's last snapshot; the paper's Fig. 14: eps_R = 0.41, 0.24, 0.15, 0.13 at H/dx = 25, 50, 100, 200):\n\n| run | H/dx | eps_R |\n|---|---|---|", FOCUS_WINDOW.0, FOCUS_WINDOW.1, tsnap / ts);
+        for r in &others {
+            let f = snapshot_files(&r.dir, "surface")
+                .into_iter()
+                .find(|(t, _)| (t - tsnap).abs() < 1e-6);
+            let e = match f {
+                Some((_, p)) => {
+                    format!("{:.3}", relative_error(&surface(&p)?, &reference, Some(xr)))
+                }
+                None => "no snapshot".into(),
+            };
+            let _ = writeln!(md, "| {} | {} | {e} |", r.label, r.summary.resolution);
+        }
+    }
+    // Fig. 15 right: the vorticity of the finest run that wrote particles.
+    let mut vort_note = String::from("no run wrote output.particle_snapshots");
+    let finest = others
+        .iter()
+        .filter(|r| !snapshot_files(&r.dir, "particles").is_empty())
+        .max_by(|a, b| {
+            (a.summary.resolution, a.summary.solver == "sph")
+                .partial_cmp(&(b.summary.resolution, b.summary.solver == "sph"))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        });
+    if let Some(r) = finest {
+        let files = snapshot_files(&r.dir, "particles");
+        if let Some((tp, p)) = files.last() {
+            let (names, cols) = read_csv(p).with_context(|| format!("reading {}", p.display()))?;
+            let col = |n: &str| names.iter().position(|x| x == n);
+            if let (Some(ix), Some(iy), Some(iw)) = (col("x"), col("y"), col("vorticity")) {
+                let pts: Vec<(Real, Real, Real)> = (0..cols[ix].len())
+                    .map(|i| (cols[ix][i] / h, cols[iy][i] / h, cols[iw][i] * ts))
+                    .collect();
+                // The colour scale: the 99th percentile of |omega| sqrt(H/g) in the view.
+                let xr = (
+                    FOCUS_WINDOW.0,
+                    (FOCUS_WINDOW.1 + 2.0).min(case.tank.length / h),
+                );
+                let mut mags: Vec<Real> = pts
+                    .iter()
+                    .filter(|p| p.0 >= xr.0 && p.0 <= xr.1)
+                    .map(|p| p.2.abs())
+                    .collect();
+                mags.sort_by(Real::total_cmp);
+                let scale = mags
+                    .get((0.99 * mags.len() as Real) as usize)
+                    .copied()
+                    .unwrap_or(1.0)
+                    .max(1e-6);
+                let ymax = pts
+                    .iter()
+                    .filter(|p| p.0 >= xr.0 && p.0 <= xr.1)
+                    .map(|p| p.1)
+                    .fold(0.0, Real::max);
+                crate::plot::scatter_figure(
+                    &fig_dir.join("vorticity_after_plunge"),
+                    &format!(
+                        "vorticity omega sqrt(H/g), {} at t sqrt(g/H) = {:.2} (Fig. 15 right)",
+                        r.label,
+                        tp / ts
+                    ),
+                    xr,
+                    (-1.0, ymax + 0.1),
+                    &pts,
+                    scale,
+                    "",
+                )?;
+                vort_note = format!(
+                    "`figures/vorticity_after_plunge.png` (Fig. 15 right: {} at t sqrt(g/H) = {:.2}, colour scale +-{scale:.2} in omega sqrt(H/g), the 99th percentile of |omega| in view)",
+                    r.label,
+                    tp / ts
+                );
+            }
+        }
+    }
+    let _ = writeln!(md, "\nFigures: `figures/probe_P*.png` (Fig. 13), `figures/surface_at_plunge.png` (Fig. 15 left: {when}), {vort_note}.");
     write_atomic(&out.join("packet.md"), md.as_bytes())?;
     write_atomic(&out.join("packet.csv"), csv.as_bytes())?;
     println!("{}", out.join("packet.md").display());

@@ -178,3 +178,101 @@ where
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
+
+/// A diverging colour for v in [-1, 1]: blue (-1), white (0), red (+1), clamped.
+fn diverging(v: f64) -> RGBColor {
+    let v = if v.is_finite() {
+        v.clamp(-1.0, 1.0)
+    } else {
+        0.0
+    };
+    let mix =
+        |a: u8, b: u8, w: f64| (f64::from(a) + (f64::from(b) - f64::from(a)) * w).round() as u8;
+    let (lo, hi) = ((33u8, 102u8, 172u8), (178u8, 24u8, 43u8));
+    if v < 0.0 {
+        let w = -v;
+        RGBColor(mix(255, lo.0, w), mix(255, lo.1, w), mix(255, lo.2, w))
+    } else {
+        RGBColor(mix(255, hi.0, v), mix(255, hi.1, v), mix(255, hi.2, v))
+    }
+}
+
+/// Particles as dots coloured by a scalar on a diverging scale symmetric about 0
+/// (`scale` maps to full red, -`scale` to full blue), written to `<base>.png`
+/// only (an SVG of every particle would be several megabytes). Axes to equal
+/// scale over `xr` x `yr`; a bar at the bottom gives the colour scale.
+pub fn scatter_figure(
+    base: &Path,
+    title: &str,
+    xr: (f64, f64),
+    yr: (f64, f64),
+    points: &[(f64, f64, f64)],
+    scale: f64,
+    unit: &str,
+) -> Result<()> {
+    register_font();
+    let png = base.with_extension("png");
+    let err = |e: &dyn std::fmt::Display| anyhow!("drawing {title}: {e}");
+    let width = 1000u32;
+    let aspect = (yr.1 - yr.0) / (xr.1 - xr.0);
+    let height = ((f64::from(width) - 90.0) * aspect + 150.0)
+        .round()
+        .clamp(250.0, 1000.0) as u32;
+    let root = BitMapBackend::new(&png, (width, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let (main, bar) = root.split_vertically(height - 60);
+    let mut chart = ChartBuilder::on(&main)
+        .caption(title, ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc("x/H")
+        .y_desc("y/H")
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(|e| err(&e))?;
+    chart
+        .draw_series(
+            points
+                .iter()
+                .filter(|p| p.0 >= xr.0 && p.0 <= xr.1 && p.1 >= yr.0 && p.1 <= yr.1)
+                .map(|&(x, y, v)| Circle::new((x, y), 1, diverging(v / scale).filled())),
+        )
+        .map_err(|e| err(&e))?;
+    // The colour bar.
+    let n = 200;
+    let (bw, _) = bar.dim_in_pixel();
+    let (x0, x1) = (f64::from(bw) * 0.25, f64::from(bw) * 0.75);
+    for i in 0..n {
+        let v = -1.0 + 2.0 * (f64::from(i) + 0.5) / f64::from(n);
+        let a = (x0 + (x1 - x0) * f64::from(i) / f64::from(n)) as i32;
+        let b = (x0 + (x1 - x0) * f64::from(i + 1) / f64::from(n)).ceil() as i32;
+        bar.draw(&Rectangle::new([(a, 8), (b, 26)], diverging(v).filled()))
+            .map_err(|e| err(&e))?;
+    }
+    let style = ("sans-serif", 14).into_font();
+    bar.draw(&Text::new(
+        format!("-{} {unit}", significant(scale)),
+        ((x0 - 110.0) as i32, 10),
+        style.clone(),
+    ))
+    .map_err(|e| err(&e))?;
+    bar.draw(&Text::new(
+        format!("+{} {unit}", significant(scale)),
+        ((x1 + 10.0) as i32, 10),
+        style.clone(),
+    ))
+    .map_err(|e| err(&e))?;
+    bar.draw(&Text::new(
+        "0".to_string(),
+        (((x0 + x1) / 2.0) as i32 - 4, 30),
+        style,
+    ))
+    .map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}

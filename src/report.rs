@@ -108,6 +108,28 @@ pub(crate) fn closing_paragraph(s: &Summary, out: &Path) -> String {
         (_, Some(n)) => format!("{n} nodes"),
         _ => String::new(),
     };
+    if s.solver == "coupled" {
+        return format!(
+            "{} (coupled, {what} and {} BEM nodes, H/dx {}): {} at t = {:.4} s after {} SPH steps of {:.4e} s and {} BEM steps \
+             in {:.2} s wall time on {} threads (SPH {:.1} s, BEM {:.1} s); SPH mass drift {:.2e}; \
+             mass through the coupling boundary against the SPH side's change: largest difference {:.3} of the largest inflow. Outputs in {}.",
+            s.case,
+            s.nodes.unwrap_or(0),
+            s.resolution,
+            s.status,
+            s.t_end,
+            s.steps,
+            s.dt,
+            get("bem_steps"),
+            s.wall_time,
+            s.threads,
+            get("sph_wall_time"),
+            get("bem_wall_time"),
+            get("sph_mass_drift"),
+            get("mass_balance_relative"),
+            out.display()
+        );
+    }
     let cost = match (s.particles, s.nodes) {
         (Some(_), _) => format!("{:.3} us per particle-step", get("us_per_particle_step")),
         _ => format!("{:.4} s per step", s.wall_time / (s.steps.max(1) as Real)),

@@ -146,6 +146,7 @@ impl SweepPlan {
             if let Some(t) = self.t_end {
                 case.output.t_end = t;
                 case.output.snapshots.retain(|&s| s <= t);
+                case.output.particle_snapshots.retain(|&s| s <= t);
                 case.validate("--t-end").map_err(|e| e.to_string())?;
             }
             out.push((folder_name(i, &params), params, case));

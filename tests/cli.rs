@@ -27,6 +27,8 @@ fn run_writes_the_output_contract_and_refuses_to_overwrite() {
             "0.2",
             "--threads",
             "2",
+            "--set",
+            "output.particle_snapshots=[0.1]",
             "--out",
         ])
         .arg(&out)
@@ -37,6 +39,12 @@ fn run_writes_the_output_contract_and_refuses_to_overwrite() {
         "{}",
         String::from_utf8_lossy(&st.stderr)
     );
+    // The particle snapshot: one row per fluid particle, the columns of the README.
+    let parts =
+        std::fs::read_to_string(out.join("particles").join("0.1000.csv")).expect("particles");
+    let mut lines = parts.lines().filter(|l| !l.starts_with('#'));
+    assert_eq!(lines.next(), Some("x,y,u,v,p,rho,vorticity,free_surface"));
+    assert_eq!(lines.count(), 400, "one row per particle");
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
             .expect("json");
@@ -546,9 +554,16 @@ fn coupled_run_writes_the_contract_and_needs_a_coupling_table() {
     assert_eq!(summary["solver"], "coupled");
     assert_eq!(summary["status"], "completed");
     assert_eq!(
-        summary["particles"], 800,
-        "SPH from x_c = 8 H to 16 H at H/dx = 10"
+        summary["particles"], 640,
+        "SPH from x_c = 9.6 H to 16 H at H/dx = 10"
     );
+    // The closing paragraph gives the coupled run's own figures.
+    let text = String::from_utf8_lossy(&st.stdout);
+    assert!(
+        text.contains("BEM nodes") && text.contains("SPH steps"),
+        "{text}"
+    );
+    assert!(!text.contains("NaN"), "{text}");
     assert!(summary["nodes"].as_u64().is_some_and(|n| n > 100));
     assert!(summary.get("mass_balance_relative").is_some());
     let energy = std::fs::read_to_string(out.join("energy.csv")).expect("energy");

@@ -57,6 +57,7 @@ dt = 0.001
 t_end = 1.0
 interval = 0.1
 snapshots = [1.0]
+particle_snapshots = [1.0]
 [[output.probes]]
 name = "p"
 x = 1.0

@@ -349,6 +349,11 @@ fn write_boundary_vtk(
 pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, BemError> {
     let start = Instant::now();
     let mut sim = Simulation::new(case, opts.resolution)?;
+    if !case.output.particle_snapshots.is_empty() {
+        eprintln!(
+            "bem: output.particle_snapshots not written: the BEM has no particles (its free surface is in surface/ at output.snapshots)"
+        );
+    }
     let t_end = opts.t_end.unwrap_or(case.output.t_end);
     let (h, g) = (case.depth(), case.gravity());
     let rho = case.tank.density;

@@ -62,6 +62,9 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     let mut snapshots: Vec<Real> = case.output.snapshots.clone();
     snapshots.sort_by(Real::total_cmp);
     let mut next_snapshot = 0;
+    let mut particle_snapshots = case.output.particle_snapshots.clone();
+    particle_snapshots.sort_by(Real::total_cmp);
+    let mut next_particles = 0;
     let mut next_output = 0.0;
     let eps_t = 1e-9 * c.sph.dt;
     let mut status = "completed".to_owned();
@@ -94,6 +97,19 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         while next_snapshot < snapshots.len() && t >= snapshots[next_snapshot] - 0.5 * c.sph.dt {
             write_snapshot(&c, out_dir, t)?;
             next_snapshot += 1;
+        }
+        // The SPH's particles, in the tank's x.
+        while next_particles < particle_snapshots.len()
+            && t >= particle_snapshots[next_particles] - 0.5 * c.sph.dt
+        {
+            let x_c = c.spec.x_c;
+            sph::run::write_particle_snapshot(
+                &mut c.sph,
+                out_dir,
+                particle_snapshots[next_particles],
+                x_c,
+            )?;
+            next_particles += 1;
         }
         if t >= t_end - eps_t {
             break;

@@ -201,6 +201,18 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
             write_snapshot(&solver, out_dir, snapshots[pr.next_snapshot as usize], t)?;
             pr.next_snapshot += 1;
         }
+        // Particle snapshots: written when due; a resumed run finds the ones it
+        // already wrote on disk.
+        for &ts in &case.output.particle_snapshots {
+            if (t - ts).abs() <= 0.5 * solver.dt + eps_t
+                && !out_dir
+                    .join("particles")
+                    .join(tank::output::snapshot_name(ts))
+                    .exists()
+            {
+                write_particle_snapshot(&mut solver, out_dir, ts, 0.0)?;
+            }
+        }
         if t >= t_end - eps_t {
             break;
         }
@@ -376,6 +388,43 @@ fn write_outputs(
     let (k, p) = (s.kinetic_energy(), s.potential_energy());
     energy.row(&[s.t, k, p, k + p, s.mass()])?;
     Ok(k + p)
+}
+
+/// Writes the particle snapshot requested at `requested` as `particles/<requested>.csv`:
+/// x, y (m, `x_offset` added: the coupled run's SPH is in local x), u, v (m/s), p (Pa),
+/// rho (kg/m^3), the vorticity (curl u)_z (1/s, renormalized SPH gradient) and the
+/// free-surface flag (1 or 0), taken at the step `s.t` nearest the request.
+pub fn write_particle_snapshot(
+    s: &mut Solver,
+    dir: &Path,
+    requested: Real,
+    x_offset: Real,
+) -> std::io::Result<()> {
+    let (fs, vort) = s.surface_and_vorticity();
+    let x: Vec<Real> = s.state.r.iter().map(|r| r.x + x_offset).collect();
+    let y: Vec<Real> = s.state.r.iter().map(|r| r.y).collect();
+    let u: Vec<Real> = s.state.u.iter().map(|u| u.x).collect();
+    let v: Vec<Real> = s.state.u.iter().map(|u| u.y).collect();
+    let p: Vec<Real> = s
+        .state
+        .rho
+        .iter()
+        .map(|&r| s.eval.params.pressure(r))
+        .collect();
+    let flags: Vec<Real> = fs.iter().map(|&b| Real::from(u8::from(b))).collect();
+    let note = format!(
+        "delta-SPH fluid particles at t = {:.6} s (requested {requested} s), dx = {} m; \
+         vorticity = (curl u)_z in 1/s",
+        s.t, s.dx
+    );
+    tank::output::write_particles(
+        dir,
+        requested,
+        &["x", "y", "u", "v", "p", "rho", "vorticity", "free_surface"],
+        &[&x, &y, &u, &v, &p, &s.state.rho, &vort, &flags],
+        &note,
+    )?;
+    Ok(())
 }
 
 /// Writes the particles (position, velocity, pressure, density, vorticity, the

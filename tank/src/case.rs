@@ -425,6 +425,11 @@ pub struct OutputSpec {
     /// Times (s) of the free-surface snapshots surface/<time>.csv.
     #[serde(default)]
     pub snapshots: Vec<Real>,
+    /// Times (s) of the particle snapshots particles/<time>.csv (SPH and coupled runs:
+    /// position, velocity, pressure, density, vorticity and the free-surface flag of
+    /// every fluid particle). The BEM has no particles and says so in its log.
+    #[serde(default)]
+    pub particle_snapshots: Vec<Real>,
     /// Wave probes.
     #[serde(default)]
     pub probes: Vec<ProbeSpec>,
@@ -892,6 +897,15 @@ impl Case {
             if !s.is_finite() || s < 0.0 || s > o.t_end {
                 return Err(bad(
                     &format!("output.snapshots[{i}]"),
+                    s,
+                    "a snapshot time must lie in [0, t_end]",
+                ));
+            }
+        }
+        for (i, &s) in o.particle_snapshots.iter().enumerate() {
+            if !s.is_finite() || s < 0.0 || s > o.t_end {
+                return Err(bad(
+                    &format!("output.particle_snapshots[{i}]"),
                     s,
                     "a snapshot time must lie in [0, t_end]",
                 ));

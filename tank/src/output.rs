@@ -115,6 +115,41 @@ pub fn write_surface(
     Ok(path)
 }
 
+/// Writes `particles/<t>.csv` atomically: one row per particle, the columns named
+/// in `names`, each row of `columns.len()` values; `header_comment` lines become
+/// `# ` comments.
+pub fn write_particles(
+    dir: &Path,
+    t: Real,
+    names: &[&str],
+    columns: &[&[Real]],
+    header_comment: &str,
+) -> io::Result<PathBuf> {
+    let sub = dir.join("particles");
+    std::fs::create_dir_all(&sub)?;
+    let mut text = String::new();
+    for line in header_comment.lines() {
+        text.push_str("# ");
+        text.push_str(line);
+        text.push('\n');
+    }
+    text.push_str(&names.join(","));
+    text.push('\n');
+    let n = columns.first().map_or(0, |c| c.len());
+    for i in 0..n {
+        for (k, c) in columns.iter().enumerate() {
+            if k > 0 {
+                text.push(',');
+            }
+            text.push_str(&format_real(c[i]));
+        }
+        text.push('\n');
+    }
+    let path = sub.join(snapshot_name(t));
+    write_atomic(&path, text.as_bytes())?;
+    Ok(path)
+}
+
 /// Reads a CSV written by this module (lines starting with '#' skipped):
 /// the header's names and the columns.
 pub fn read_csv(path: &Path) -> io::Result<(Vec<String>, Vec<Vec<Real>>)> {
