@@ -152,3 +152,27 @@ fn flap_hinged_at_bottom_matches_biesel() {
 fn flap_hinged_at_half_depth_matches_biesel() {
     check("flap05");
 }
+
+/// Conservation in deep water: E(t) - E(0) = W(t) within 1% of the wave energy for the
+/// piston at kH = 2 and 3 when the wave is resolved by 40 nodes per wavelength. At 25
+/// (the tests above) the five-point smoothing takes 1.1-1.5% of the wave energy that
+/// no work accounts for: it damps a Fourier mode of k dx by sin^4(k dx/2) per
+/// application (Longuet-Higgins & Cokelet 1976), 2.4e-4 in amplitude at 25 nodes per
+/// wavelength and 3.8e-5 at 40, six times less.
+#[test]
+fn piston_energy_balance_in_deep_water_at_40_nodes_per_wavelength() {
+    let mut bad = Vec::new();
+    for kh in [2.0, 3.0] {
+        let (ratio, bal) = paddle_run("piston", kh, 0.02, 40.0);
+        eprintln!("kH = {kh}, 40 nodes per wavelength: H/H_Biesel = {ratio:.4}, |E - E0 - W| = {bal:.3e} of the wave energy");
+        if bal > 0.01 {
+            bad.push(format!(
+                "kH = {kh}: energy - work = {bal:.3e} of the wave energy"
+            ));
+        }
+        if (ratio - 1.0).abs() > 0.03 {
+            bad.push(format!("kH = {kh}: H/H_Biesel = {ratio:.4}"));
+        }
+    }
+    assert!(bad.is_empty(), "{bad:?}");
+}
