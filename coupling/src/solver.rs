@@ -402,10 +402,13 @@ impl Coupled {
         self.spec.x_c + self.track.at(self.sph.t).0
     }
 
-    /// A probe field over the SPH particles.
+    /// A probe field over the SPH particles, the fluid mirrored across the moving
+    /// wall and the end wall (as the SPH's own probes), so that the elevation can be
+    /// read up to the wall.
     pub fn sph_field(&self) -> ProbeField<'_> {
         let s = &self.sph;
         ProbeField::new(&s.state.r, &s.state.rho, &s.eval.mass, s.eval.kernel, s.dx)
+            .with_walls(s.probe_walls())
     }
 
     /// Where the SPH's own elevation is trusted (global x): from 3h right of the wall.
@@ -461,15 +464,17 @@ impl Coupled {
     /// the particles' mass (zero: they are neither created nor removed; kept in the
     /// formula so that it stays true) plus rho0 X (H + eta) for the strip between
     /// x_c and the wall at x_c + X, water the SPH side has gained (X > 0, eta the
-    /// BEM's there) or holds left of x_c (X < 0, eta the SPH's 3h right of the wall).
+    /// BEM's in the middle of the strip, which is BEM water) or holds left of x_c
+    /// (X < 0, eta the SPH's own in the middle of the strip, read with the fluid
+    /// mirrored across the wall). (Until 2026-12-14 the X < 0 strip took the SPH's
+    /// elevation 3h right of the wall: on the CI wave, lambda = 2 H, that point is 36
+    /// degrees of phase away and the balance was off by 2.9% of the inflow.)
     pub fn mass_change(&self, field: &ProbeField<'_>, mass0: Real) -> Real {
         let x = self.track.at(self.sph.t).0;
         let eta = if x > 0.0 {
             self.window.eta_at(self.spec.x_c + 0.5 * x, self.sph.t)
         } else {
-            field
-                .elevation(x + self.sph.eval.kernel.support)
-                .unwrap_or(0.0)
+            field.elevation(0.5 * x).unwrap_or(Real::NAN)
         };
         self.sph.mass() - mass0 + self.rho0 * x * (self.depth + eta)
     }

@@ -105,16 +105,17 @@ fn overlap_follows_the_bem_mass_balances_and_the_reflection_passes() {
     // The wave did arrive: the BEM's elevation in the zone is the generated one.
     assert!(max_eta_bem > 0.7 * a, "BEM wave {max_eta_bem}");
     // Tolerances, from the values measured on this test (commit message and report):
-    // elevation 0.161 A, velocity rms 0.011 A omega, mass balance 0.029, with a margin of
+    // elevation 0.161 A, velocity rms 0.011 A omega, mass balance 0.015 (0.029 before the
+    // strip left of x_c took the SPH's elevation in the strip itself), with a margin of
     // about 1.5 (elevation), 10 (velocity: the second half of the zone is still weighted
-    // up to 0.95 toward the BEM) and 2 (mass). They can fail: without the relaxation,
+    // up to 0.95 toward the BEM) and 1.7 (mass). They can fail: without the relaxation,
     // the depth-averaged wall alone makes, by Biesel's piston function, a wave of
     // T(kH) 2A/(kH) = 0.62 A at kH = pi, an elevation error of about 0.38 A; a wall
     // that does not follow the BEM's flux breaks the mass balance at order 1.
     assert!(max_eta_err < 0.25 * a, "elevation error {max_eta_err}");
     assert!(vel_rms < 0.1 * u_scale, "velocity rms error {vel_rms}");
     assert!(
-        max_bal < 0.05 * max_in,
+        max_bal < 0.025 * max_in,
         "mass balance {max_bal} of {max_in}"
     );
     // The reflected wave leaves through the relaxation zone without blowing it up.
