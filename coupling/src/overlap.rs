@@ -139,12 +139,14 @@ pub struct TimeWindow {
 }
 
 impl TimeWindow {
+    /// The weight of the later slice at t, clamped to [0, 1]: never an extrapolation
+    /// (after the BEM has stopped, its last level stands).
     fn weight(&self, t: Real) -> Real {
         let d = self.b.t - self.a.t;
         if d <= 0.0 {
             return 0.0;
         }
-        (t - self.a.t) / d
+        ((t - self.a.t) / d).clamp(0.0, 1.0)
     }
     /// Elevation (m) at x and time t.
     pub fn eta_at(&self, x: Real, t: Real) -> Real {
@@ -180,6 +182,30 @@ mod tests {
             assert!(w < last);
             last = w;
         }
+    }
+
+    /// Between two levels the fields are linear in time; outside them the nearer
+    /// level stands (after the BEM has stopped, the strip of BEM water between x_c
+    /// and the wall keeps its last elevation instead of being extrapolated).
+    #[test]
+    fn time_window_interpolates_and_never_extrapolates() {
+        let slice = |t: Real, e: Real| {
+            Slice::new(
+                t,
+                vec![0.0, 1.0],
+                vec![e, e],
+                2,
+                1.0,
+                vec![Vec2::zeros(); 4],
+            )
+        };
+        let w = TimeWindow {
+            a: slice(1.0, 0.1),
+            b: slice(2.0, 0.3),
+        };
+        assert_relative_eq!(w.eta_at(0.5, 1.5), 0.2, epsilon = 1e-15);
+        assert_relative_eq!(w.eta_at(0.5, 7.0), 0.3, epsilon = 1e-15);
+        assert_relative_eq!(w.eta_at(0.5, 0.0), 0.1, epsilon = 1e-15);
     }
 
     /// A linear wave's velocity field is reproduced from its samples to the
