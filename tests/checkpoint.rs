@@ -91,8 +91,9 @@ fn kill_after_checkpoint(child: &mut Child, dir: &Path, t_min: f64) -> bool {
 }
 
 /// Kills a run after its first checkpoint, resumes it, and compares every
-/// output file byte for byte with an uninterrupted run's.
-fn resume_matches_uninterrupted(name: &str, args: &[&str]) {
+/// output file byte for byte with an uninterrupted run's. Returns the
+/// uninterrupted run's summary.
+fn resume_matches_uninterrupted(name: &str, args: &[&str]) -> serde_json::Value {
     let full = scratch(&format!("{name}-full"));
     run_ok(args, &full);
     let cut = scratch(&format!("{name}-cut"));
@@ -157,6 +158,7 @@ fn resume_matches_uninterrupted(name: &str, args: &[&str]) {
     assert!(fa.len() >= 4, "probes, energy and two snapshots compared");
     let _ = std::fs::remove_dir_all(&full);
     let _ = std::fs::remove_dir_all(&cut);
+    a
 }
 
 const SPH_ARGS: &[&str] = &[
@@ -195,6 +197,20 @@ const BEM_ARGS: &[&str] = &[
 #[test]
 fn bem_resume_after_sigkill_is_bit_identical() {
     resume_matches_uninterrupted("bem", BEM_ARGS);
+}
+
+/// The same with Grilli's Taylor scheme (`bem.time_scheme = "taylor2"`), which the
+/// summary reports.
+#[test]
+fn bem_taylor2_resume_after_sigkill_is_bit_identical() {
+    let args: Vec<&str> = BEM_ARGS
+        .iter()
+        .copied()
+        .chain(["--set", "bem.time_scheme=taylor2"])
+        .collect();
+    let s = resume_matches_uninterrupted("bem-taylor2", &args);
+    let scheme = s["time_scheme"].as_str().unwrap_or("");
+    assert!(scheme.starts_with("taylor2"), "time_scheme {scheme:?}");
 }
 
 /// Checks that every file in `dir` is whole: summary.json and run.json parse,

@@ -1,7 +1,7 @@
 //! The BEM-MEL solver (DESIGN section 5): fully nonlinear 2D potential flow in a
 //! wave tank, boundary elements (straight elements, linear phi and dphi/dn,
 //! double nodes at corners) and a mixed Eulerian-Lagrangian free surface
-//! stepped with RK4.
+//! stepped with RK4 (or Grilli's second-order Taylor series).
 //!
 //! Units: SI. Energies are per unit width and unit density (m^4/s^2), the same
 //! convention as the SPH; mass is rho times the volume per unit width (kg/m).
@@ -15,7 +15,8 @@
 //!   assembly (rayon over rows from 400 nodes, a serial twin below), faer LU with
 //!   partial pivoting, residual check naming the worst node, any number of
 //!   right-hand sides on one factorization (phi, then phi_t).
-//! * [`stepping`]: MEL free-surface conditions, RK4 (four assemblies per step),
+//! * [`stepping`]: MEL free-surface conditions, RK4 (four assemblies per step) and
+//!   the second-order Taylor series (one),
 //!   the phi_t problem (paddle acceleration and rotation terms), Bernoulli
 //!   pressure, power of the paddle, energy and volume monitors, the damping beach.
 //! * [`surface`]: five-point derivatives, clamped-spline regridding (uniform, or
@@ -26,12 +27,15 @@
 //! * [`solver`]: [`Simulation`] (set-up from a case, stepping) and the run loop
 //!   behind [`run_case`].
 //!
-//! Time scheme: RK4 (Grilli's second-order Taylor scheme was not implemented,
-//! so the two were not compared). Measured (`--example time_accuracy`): linear
-//! sloshing over 10 periods at 40 nodes per wavelength has a frequency error of
-//! +9.89e-4 at 30 steps per period (0.8 s), +9.84e-4 at 60 (2.1 s), +1.02e-3 at
-//! 120 (4.4 s): the time error is below 5e-5 from 30 steps per period, the
-//! error is the mesh's; at 15 steps per period the error is +7.5e-4 (0.5 s).
+//! Time scheme (`bem.time_scheme`): RK4 by default, or Grilli's second-order
+//! Taylor series ("taylor2": one assembly and LU per step, the phi_t problem
+//! solved on the same factorization gives D^2x/Dt^2 and D^2phi/Dt^2). Measured
+//! (`--example time_accuracy`, one thread, BENCHMARKS.md "Time scheme: accuracy
+//! per second"): a taylor2 step costs 0.27 of an RK4 step, but its time error
+//! falls as dt^2 (frequency error (omega dt)^2/6) against RK4's dt^4, so RK4
+//! reaches every accuracy measured (time errors 4e-2 to 1e-5 of the amplitude,
+//! linear sloshing and a standing wave of ka = 0.2) in 2 to 7 times less wall
+//! time: RK4 stays the default.
 
 #![warn(missing_docs)]
 

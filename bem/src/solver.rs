@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use tank::case::{Case, InitialCondition, PaddleKind};
+use tank::case::{Case, InitialCondition, PaddleKind, TimeScheme};
 use tank::checkpoint::{
     file_len, truncate_series, CheckpointError, Decoder, Encoder, CHECKPOINT_FILE,
 };
@@ -30,6 +30,8 @@ pub struct Simulation {
     pub dt: Real,
     /// Steps taken.
     pub steps: u64,
+    /// The time scheme (`bem.time_scheme`).
+    pub time_scheme: TimeScheme,
     /// Regrid every this many steps (0: never).
     pub regrid_every: u32,
     /// Smooth every this many steps (0: never).
@@ -208,6 +210,7 @@ impl Simulation {
             t: 0.0,
             dt,
             steps: 0,
+            time_scheme: params.time_scheme,
             regrid_every: params.regrid_every,
             smooth_every: params.smooth_every,
             work: 0.0,
@@ -232,7 +235,12 @@ impl Simulation {
     /// Takes one step from the flow `first` already evaluated at the current time;
     /// returns the node index of an overturning crest if one appeared.
     pub fn step_from(&mut self, first: &Flow) -> Result<Option<usize>, BemError> {
-        let mut next = self.model.rk4_step(self.t, self.dt, &self.state, first)?;
+        let mut next = match self.time_scheme {
+            TimeScheme::Rk4 => self.model.rk4_step(self.t, self.dt, &self.state, first)?,
+            TimeScheme::Taylor2 => self
+                .model
+                .taylor2_step(self.t, self.dt, &self.state, first)?,
+        };
         self.steps += 1;
         self.t += self.dt;
         if let Some(j) = surface::overturning(&next.nodes, 0.0) {
@@ -277,8 +285,16 @@ impl Simulation {
             }
         }
         let (h, l) = (self.model.depth, self.model.length);
+        // A surface 10 H above the still water level has diverged too (an unstable time
+        // step, taylor2 at 12 steps per period): the walls up to it would get so many
+        // nodes that the next assembly runs out of memory instead of failing.
         if next.nodes.iter().any(|p| {
-            !p.x.is_finite() || !p.y.is_finite() || p.y <= -h || p.x > l + 1e-9 || p.x < -l
+            !p.x.is_finite()
+                || !p.y.is_finite()
+                || p.y <= -h
+                || p.y > 10.0 * h
+                || p.x > l + 1e-9
+                || p.x < -l
         }) || next.phi.iter().any(|v| !v.is_finite())
         {
             return Err(BemError::Diverged { t: self.t });
@@ -537,7 +553,7 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
     let mut put = |k: &str, v: serde_json::Value| {
         extra.insert(k.to_owned(), v);
     };
-    put("time_scheme", "rk4 (one assembly + LU per stage)".into());
+    put("time_scheme", sim.time_scheme.describe().into());
     put("regrid_every", sim.regrid_every.into());
     put("smooth_every", sim.smooth_every.into());
     put("smoothing", "Longuet-Higgins & Cokelet five-point".into());

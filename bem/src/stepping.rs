@@ -1,5 +1,6 @@
 //! The mixed Eulerian-Lagrangian free surface and its time stepping (classical
-//! RK4, one assembly and factorization per stage): D x/Dt = grad phi,
+//! RK4, one assembly and factorization per stage, or Grilli's second-order
+//! Taylor series, one per step): D x/Dt = grad phi,
 //! D phi/Dt = -g y + |grad phi|^2/2 (p = 0 on the surface), with an optional
 //! Newtonian damping zone (absorbing beach) at the far end. Also the phi_t
 //! problem, the pressure on the paddle by Bernoulli and the energy monitors.
@@ -113,6 +114,17 @@ impl TankModel {
         }
     }
 
+    /// d nu/dx of the damping zone (1/(m s)).
+    fn damping_slope(&self, x: Real) -> Real {
+        match self.beach {
+            Some(b) if x > b.start => {
+                let l = self.length - b.start;
+                2.0 * b.nu_max * (x - b.start) / (l * l)
+            }
+            _ => 0.0,
+        }
+    }
+
     /// Solves the boundary problem for the state at time t and derives the
     /// free-surface rates; with `with_phi_t`, also the phi_t problem (same factorization).
     pub fn evaluate(
@@ -121,6 +133,15 @@ impl TankModel {
         state: &SurfaceState,
         with_phi_t: bool,
     ) -> Result<Flow, BemError> {
+        // A diverged surface (an unstable time step) would give walls of so many nodes
+        // that the assembly runs out of memory: stop first.
+        if state
+            .nodes
+            .iter()
+            .any(|p| !(p.y.is_finite() && p.y.abs() <= 10.0 * self.depth))
+        {
+            return Err(BemError::Diverged { t });
+        }
         let mut nodes = state.nodes.clone();
         self.pin_ends(t, &mut nodes);
         let motion = self.motion(t);
@@ -143,55 +164,10 @@ impl TankModel {
         let sys = System::new(&b);
         let field = sys.solve(&known)?;
         let nfs = nodes.len();
-        // Velocity on the free surface: dphi/dn n + dphi/ds t.
-        let s = surface::arc_length(&nodes);
-        let phis = surface::derivative(&s, &state.phi);
-        let tang = surface::tangents(&nodes);
         let mut velocity = vec![Vec2::zeros(); m];
-        let q_fs = |p: usize| {
-            if b.side[p] == Side::FreeSurface {
-                field.q[p][0]
-            } else {
-                field.q[(p + m - 1) % m][1]
-            }
-        };
-        for j in 0..nfs {
-            let p = b.fs_point[j];
-            let tj = tang[j];
-            let nj = Vec2::new(-tj.y, tj.x);
-            let qn = q_fs(p);
-            velocity[p] = if j == 0 || j == nfs - 1 {
-                // Corner: the wall's dphi/dn and the free surface's dphi/dn.
-                let (nw, qw) = if j == 0 {
-                    (b.normal(p), field.q[p][0])
-                } else {
-                    (b.normal((p + m - 1) % m), field.q[(p + m - 1) % m][1])
-                };
-                if j == 0
-                    && self.paddle != Paddle::None
-                    && 4.0 * self.spacing.vertical <= 0.3 * self.depth
-                {
-                    // At the moving paddle the collocated dphi/dn of the free surface (first-order
-                    // accurate at a double node) drives the corner unstable on fine meshes
-                    // (DW_03 at 120 nodes per wavelength blew up at t = 1.8 s; DW_04 at 40 at
-                    // t = 1.9 s): there the along-wall velocity is taken from the wall's own phi
-                    // (five points from the corner). On coarse paddles (stencil longer than
-                    // 0.3 H) that stencil is the less accurate one (a flap hinged at 0.5 H,
-                    // kH = 0.5: H/H_Biesel 1.15 against 1.01), so the collocated value is kept.
-                    let step = if j == 0 { 1 } else { m - 1 };
-                    let idx: Vec<usize> = (0..5).map(|k| (p + k * step) % m).collect();
-                    let pts: Vec<Vec2> = idx.iter().map(|&i| b.points[i]).collect();
-                    let ph: Vec<Real> = idx.iter().map(|&i| field.phi[i]).collect();
-                    let sw = surface::arc_length(&pts);
-                    let d = surface::derivative(&sw, &ph)[0];
-                    let tw = (pts[1] - pts[0]).normalize();
-                    qw * nw + d * tw
-                } else {
-                    solve2(nw, qw, nj, qn)
-                }
-            } else {
-                qn * nj + phis[j] * tj
-            };
+        let fs_grad = self.surface_gradient(&b, &field, &nodes, &state.phi);
+        for (j, &p) in b.fs_point.iter().enumerate() {
+            velocity[p] = fs_grad[j];
         }
         // Velocity at solid points (used by interior evaluation near the walls).
         #[allow(clippy::needless_range_loop)]
@@ -237,6 +213,72 @@ impl TankModel {
             node_rate,
             phi_rate,
         })
+    }
+
+    /// The gradient of a harmonic field f (phi, or phi_t) at the free-surface
+    /// nodes from its boundary solution: df/dn n + df/ds t, with df/ds the
+    /// five-point derivative of `fs_values` (f at the nodes) along the surface; at
+    /// the two corners from the wall's df/dn and the free surface's (or, at a fine
+    /// moving paddle, from the wall's own f along it).
+    fn surface_gradient(
+        &self,
+        b: &Boundary,
+        field: &BoundaryField,
+        nodes: &[Vec2],
+        fs_values: &[Real],
+    ) -> Vec<Vec2> {
+        let m = b.len();
+        let nfs = nodes.len();
+        let s = surface::arc_length(nodes);
+        let phis = surface::derivative(&s, fs_values);
+        let tang = surface::tangents(nodes);
+        let q_fs = |p: usize| {
+            if b.side[p] == Side::FreeSurface {
+                field.q[p][0]
+            } else {
+                field.q[(p + m - 1) % m][1]
+            }
+        };
+        (0..nfs)
+            .map(|j| {
+                let p = b.fs_point[j];
+                let tj = tang[j];
+                let nj = Vec2::new(-tj.y, tj.x);
+                let qn = q_fs(p);
+                if j == 0 || j == nfs - 1 {
+                    // Corner: the wall's dphi/dn and the free surface's dphi/dn.
+                    let (nw, qw) = if j == 0 {
+                        (b.normal(p), field.q[p][0])
+                    } else {
+                        (b.normal((p + m - 1) % m), field.q[(p + m - 1) % m][1])
+                    };
+                    if j == 0
+                        && self.paddle != Paddle::None
+                        && 4.0 * self.spacing.vertical <= 0.3 * self.depth
+                    {
+                        // At the moving paddle the collocated dphi/dn of the free surface (first-order
+                        // accurate at a double node) drives the corner unstable on fine meshes
+                        // (DW_03 at 120 nodes per wavelength blew up at t = 1.8 s; DW_04 at 40 at
+                        // t = 1.9 s): there the along-wall velocity is taken from the wall's own phi
+                        // (five points from the corner). On coarse paddles (stencil longer than
+                        // 0.3 H) that stencil is the less accurate one (a flap hinged at 0.5 H,
+                        // kH = 0.5: H/H_Biesel 1.15 against 1.01), so the collocated value is kept.
+                        let step = if j == 0 { 1 } else { m - 1 };
+                        let idx: Vec<usize> = (0..5).map(|k| (p + k * step) % m).collect();
+                        let pts: Vec<Vec2> = idx.iter().map(|&i| b.points[i]).collect();
+                        let ph: Vec<Real> = idx.iter().map(|&i| field.phi[i]).collect();
+                        let sw = surface::arc_length(&pts);
+                        let d = surface::derivative(&sw, &ph)[0];
+                        let tw = (pts[1] - pts[0]).normalize();
+                        qw * nw + d * tw
+                    } else {
+                        solve2(nw, qw, nj, qn)
+                    }
+                } else {
+                    qn * nj + phis[j] * tj
+                }
+            })
+            .collect()
     }
 
     /// The phi_t problem: Dirichlet phi_t = D phi/Dt - (D x/Dt).grad phi on the free
@@ -393,6 +435,81 @@ impl TankModel {
                     + 2.0 * k2.phi_rate[j]
                     + 2.0 * k3.phi_rate[j]
                     + k4.phi_rate[j]);
+        }
+        self.pin_ends(t + dt, &mut out.nodes);
+        Ok(out)
+    }
+
+    /// The second time derivatives of the free-surface nodes and of phi on them
+    /// (following the nodes), from a flow with phi_t solved: with w = D x/Dt (the
+    /// fluid velocity u, less nu y in y in the beach) and
+    /// a = du/dt along the node = grad phi_t + (grad u) w,
+    /// D^2 x/Dt^2 = a - (nu w_y + nu' w_x y) e_y and
+    /// D^2 phi/Dt^2 = -g w_y + u.a - nu D phi/Dt - nu' w_x phi
+    /// (Grilli, Skourup & Svendsen 1989 without the beach, where w = u and
+    /// D^2 phi/Dt^2 = -g v + u.Du/Dt). grad phi_t is the free surface's
+    /// phi_ts t + phi_tn n (the same derivatives and corner rules as grad phi),
+    /// grad u comes from [`surface::velocity_gradient`].
+    pub fn second_rates(
+        &self,
+        state: &SurfaceState,
+        flow: &Flow,
+    ) -> Result<(Vec<Vec2>, Vec<Real>), BemError> {
+        let b = &flow.boundary;
+        let df = flow.dfield.as_ref().ok_or_else(|| {
+            BemError::Case("the Taylor scheme needs the phi_t problem solved".to_owned())
+        })?;
+        let nodes: Vec<Vec2> = b.fs_point.iter().map(|&p| b.points[p]).collect();
+        let phit: Vec<Real> = b.fs_point.iter().map(|&p| df.phi[p]).collect();
+        let grad_phit = self.surface_gradient(b, df, &nodes, &phit);
+        let u: Vec<Vec2> = b.fs_point.iter().map(|&p| flow.velocity[p]).collect();
+        let s = surface::arc_length(&nodes);
+        let tang = surface::tangents(&nodes);
+        let gu = surface::velocity_gradient(&s, &tang, &u);
+        let n = nodes.len();
+        let mut acc = Vec::with_capacity(n);
+        let mut phi_acc = Vec::with_capacity(n);
+        for j in 0..n {
+            let w = flow.node_rate[j];
+            let [ga, gb] = gu[j];
+            let a = grad_phit[j] + Vec2::new(ga * w.x + gb * w.y, gb * w.x - ga * w.y);
+            let (x, y) = (nodes[j].x, nodes[j].y);
+            let (nu, dnu) = (self.damping(x), self.damping_slope(x));
+            acc.push(a - Vec2::new(0.0, nu * w.y + dnu * w.x * y));
+            phi_acc.push(
+                -self.g * w.y + u[j].dot(&a) - nu * flow.phi_rate[j] - dnu * w.x * state.phi[j],
+            );
+        }
+        Ok((acc, phi_acc))
+    }
+
+    /// One step of Grilli's second-order Taylor series (Grilli, Skourup & Svendsen
+    /// 1989; Grilli & Subramanya 1996) from (t, state):
+    /// x(t + dt) = x + dt Dx/Dt + dt^2/2 D^2x/Dt^2,
+    /// phi(t + dt) = phi + dt Dphi/Dt + dt^2/2 D^2phi/Dt^2 (see [`Self::second_rates`]).
+    /// One boundary assembly and factorization per step, solved for phi_n and for
+    /// phi_tn; `first` is the flow at (t, state), with phi_t solved (it is solved
+    /// here if not).
+    pub fn taylor2_step(
+        &self,
+        t: Real,
+        dt: Real,
+        state: &SurfaceState,
+        first: &Flow,
+    ) -> Result<SurfaceState, BemError> {
+        let owned;
+        let flow = if first.dfield.is_some() {
+            first
+        } else {
+            owned = self.evaluate(t, state, true)?;
+            &owned
+        };
+        let (acc, phi_acc) = self.second_rates(state, flow)?;
+        let h2 = 0.5 * dt * dt;
+        let mut out = state.clone();
+        for j in 0..state.nodes.len() {
+            out.nodes[j] += dt * flow.node_rate[j] + h2 * acc[j];
+            out.phi[j] += dt * flow.phi_rate[j] + h2 * phi_acc[j];
         }
         self.pin_ends(t + dt, &mut out.nodes);
         Ok(out)

@@ -76,6 +76,29 @@ pub fn tangents(p: &[Vec2]) -> Vec<Vec2> {
         .collect()
 }
 
+/// The velocity gradient grad u = [[a, b], [b, -a]] (symmetric and traceless:
+/// irrotational, incompressible 2D flow) at every free-surface node, as (a, b) =
+/// (u_x,x, u_x,y), from the five-point arc-length derivative of the velocity
+/// along the surface, (grad u) t = du/ds.
+///
+/// du/ds is taken of the Cartesian components, so that the curvature terms of
+/// the rotating (s, n) frame are included: with u = U_s t + U_n n and
+/// dt/ds = kappa n, dn/ds = -kappa t,
+/// du/ds = (dU_s/ds - kappa U_n) t + (dU_n/ds + kappa U_s) n
+/// (Grilli, Skourup & Svendsen 1989, eqs. for u_ss, u_sn). Given (grad u) t = d with
+/// |t| = 1, a = t_x d_x - t_y d_y and b = t_y d_x + t_x d_y.
+pub fn velocity_gradient(s: &[Real], tangent: &[Vec2], u: &[Vec2]) -> Vec<[Real; 2]> {
+    let ux: Vec<Real> = u.iter().map(|v| v.x).collect();
+    let uy: Vec<Real> = u.iter().map(|v| v.y).collect();
+    let dx = derivative(s, &ux);
+    let dy = derivative(s, &uy);
+    tangent
+        .iter()
+        .zip(dx.iter().zip(&dy))
+        .map(|(t, (&a, &b))| [t.x * a - t.y * b, t.y * a + t.x * b])
+        .collect()
+}
+
 /// A natural cubic spline through (s_i, f_i).
 #[derive(Debug, Clone)]
 pub struct Spline {
@@ -356,6 +379,43 @@ mod tests {
             assert!((v.y - y(v.x)).abs() < 1e-8, "{v:?}");
             assert!((fv - ph(v.x)).abs() < 1e-8, "{v:?}");
         }
+    }
+
+    /// The velocity gradient of phi = e^{ky} cos kx from its velocity on a wavy
+    /// curve (curvature included): within 2e-5 of the exact Hessian (entries up to
+    /// k^2 = 1.69) at 80 nodes per wavelength of the curve's own wave; measured
+    /// 7.0e-6, the five-point derivative's error (third order at the one-sided ends).
+    #[test]
+    fn velocity_gradient_is_the_hessian_of_phi() {
+        let k = 1.3;
+        let n = 161;
+        let p: Vec<Vec2> = (0..n)
+            .map(|j| {
+                let x = 4.0 * j as Real / (n - 1) as Real;
+                Vec2::new(
+                    x,
+                    -0.3 + 0.05 * (2.0 * std::f64::consts::PI * x / 2.0).sin(),
+                )
+            })
+            .collect();
+        let e = |q: &Vec2| (k * q.y).exp();
+        let u: Vec<Vec2> = p
+            .iter()
+            .map(|q| Vec2::new(-k * e(q) * (k * q.x).sin(), k * e(q) * (k * q.x).cos()))
+            .collect();
+        let s = arc_length(&p);
+        let grad = velocity_gradient(&s, &tangents(&p), &u);
+        let mut worst: Real = 0.0;
+        for (q, g) in p.iter().zip(&grad) {
+            let a = -k * k * e(q) * (k * q.x).cos();
+            let b = -k * k * e(q) * (k * q.x).sin();
+            worst = worst.max((g[0] - a).abs()).max((g[1] - b).abs());
+            assert!(
+                (g[0] - a).abs() < 2e-5 && (g[1] - b).abs() < 2e-5,
+                "{q:?}: {g:?} vs {a} {b}"
+            );
+        }
+        eprintln!("velocity gradient: worst error {worst:.2e}");
     }
 
     #[test]

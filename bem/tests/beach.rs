@@ -27,6 +27,8 @@ fn beach_reflects_under_five_percent_at_kh_1() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(1.0);
+    // BEM_TIME_SCHEME=taylor2 runs the same case with Grilli's Taylor scheme.
+    let scheme = std::env::var("BEM_TIME_SCHEME").unwrap_or_else(|_| "rk4".to_owned());
     let c = case(&format!(
         r#"
 [tank]
@@ -40,6 +42,7 @@ ramp = {ramp}
 nodes_per_wavelength = 25
 beach_length = {beach}
 beach_strength = {strength}
+time_scheme = "{scheme}"
 [output]
 t_end = 1000.0
 interval = 1000.0
@@ -91,7 +94,7 @@ interval = 1000.0
         .expect("wm")
         .biesel_wave_height(g);
     eprintln!(
-        "beach kH = 1: K_r = {kr:.4} (incident height {:.4}, Biesel {biesel:.4}), window {t0:.1}..{t1:.1} s",
+        "beach kH = 1 ({scheme}): K_r = {kr:.4} (incident height {:.4}, Biesel {biesel:.4}), window {t0:.1}..{t1:.1} s",
         2.0 * ai.0.hypot(ai.1)
     );
     if strength > 0.0 {

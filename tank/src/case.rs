@@ -326,6 +326,30 @@ impl SphParams {
     }
 }
 
+/// The time scheme of the BEM-MEL free surface, `bem.time_scheme`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum TimeScheme {
+    /// Classical fourth-order Runge-Kutta: four boundary solves (assembly and LU) per step.
+    #[default]
+    Rk4,
+    /// The second-order Taylor series of Grilli, Skourup & Svendsen (1989): one
+    /// assembly and LU per step, solved for (phi, phi_n) and (phi_t, phi_tn).
+    Taylor2,
+}
+
+impl TimeScheme {
+    /// What summary.json reports.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::Rk4 => "rk4 (one assembly + LU per stage)",
+            Self::Taylor2 => {
+                "taylor2 (Grilli's second-order Taylor series, one assembly + LU per step)"
+            }
+        }
+    }
+}
+
 /// Parameters of the BEM-MEL solver, `[bem]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -336,6 +360,9 @@ pub struct BemParams {
     /// Time steps per wave period.
     #[serde(default = "default_steps_per_period")]
     pub steps_per_period: Real,
+    /// The time scheme of the free-surface conditions.
+    #[serde(default)]
+    pub time_scheme: TimeScheme,
     /// Redistribute the free-surface nodes along a cubic spline every this many steps (0: never).
     #[serde(default = "default_regrid_every")]
     pub regrid_every: u32,
@@ -388,6 +415,7 @@ impl Default for BemParams {
         Self {
             nodes_per_wavelength: default_nodes_per_wavelength(),
             steps_per_period: default_steps_per_period(),
+            time_scheme: TimeScheme::Rk4,
             regrid_every: default_regrid_every(),
             smooth_every: default_smooth_every(),
             bottom_coarsening: default_bottom_coarsening(),
