@@ -13,9 +13,10 @@
 //! and spp/6 steps), so that they cancel too: the steps per period must be
 //! multiples of 12. The wall time is that of the run loop of `nwt run` (one
 //! boundary solve with phi_t per step for the monitors, plus RK4's three other
-//! stages), on rayon's pool (run with RAYON_NUM_THREADS=1 to compare on one thread).
+//! stages), on rayon's pool (run with RAYON_NUM_THREADS=1 to compare on one thread);
+//! the CPU time (Linux) is that of all the process's threads over the same loop.
 //!
-//! `RAYON_NUM_THREADS=1 cargo run --release -p bem --example time_accuracy -- 12 24 48 96 192 384`
+//! `RAYON_NUM_THREADS=1 cargo run --release -p bem --example time_accuracy -- 12 24 48 96 192 384 768`
 
 use std::time::Instant;
 
@@ -37,7 +38,20 @@ struct Run {
     /// Frequency from the up-crossings of -eta at the wall over the whole run (rad/s).
     omega: f64,
     wall: f64,
+    cpu: Option<f64>,
     steps: u64,
+}
+
+/// On-CPU time of the whole process (s), the sum over its threads of the first
+/// field of /proc/self/task/*/schedstat (ns; Linux): on a shared machine the
+/// wall time counts the time the run waited for a core, this does not.
+fn cpu_seconds() -> Option<f64> {
+    let mut total = 0.0;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let text = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        total += text.split_whitespace().next()?.parse::<f64>().ok()? * 1e-9;
+    }
+    Some(total)
 }
 
 fn run(w: &Wave, scheme: TimeScheme, spp: u32) -> Result<Run, String> {
@@ -69,6 +83,7 @@ fn run(w: &Wave, scheme: TimeScheme, spp: u32) -> Result<Run, String> {
     let every = u64::from(spp / 12);
     let (mut ts, mut ys, mut samples) = (Vec::new(), Vec::new(), Vec::new());
     let start = Instant::now();
+    let cpu0 = cpu_seconds();
     loop {
         let f = sim.flow().map_err(|e| format!("t = {:.3}: {e}", sim.t))?;
         ts.push(sim.t);
@@ -87,6 +102,7 @@ fn run(w: &Wave, scheme: TimeScheme, spp: u32) -> Result<Run, String> {
         }
     }
     let wall = start.elapsed().as_secs_f64();
+    let cpu = cpu_seconds().zip(cpu0).map(|(b, a)| b - a);
     let mut up = Vec::new();
     for i in 1..ys.len() {
         if ys[i - 1] < 0.0 && ys[i] >= 0.0 {
@@ -100,6 +116,7 @@ fn run(w: &Wave, scheme: TimeScheme, spp: u32) -> Result<Run, String> {
         samples,
         omega,
         wall,
+        cpu,
         steps: sim.steps,
     })
 }
@@ -128,20 +145,25 @@ fn main() {
         "threads: {}; reference RK4 at {REFERENCE_SPP} steps per period",
         rayon::current_num_threads()
     );
-    println!("| wave | scheme | steps per period | frequency error | time error max abs(eta - eta_ref)/A | steps | wall time (s) |");
-    println!("|---|---|---:|---:|---:|---:|---:|");
+    println!("| wave | scheme | steps per period | frequency error | time error max abs(eta - eta_ref)/A | steps | wall time (s) | CPU time (s) |");
+    println!("|---|---|---:|---:|---:|---:|---:|---:|");
+    let cpu = |r: &Run| r.cpu.map_or("?".to_owned(), |c| format!("{c:.2}"));
     for w in &waves {
         let omega0 = tank::theory::omega_from_wavelength(w.wavelength, 1.0, 9.81);
         let reference = run(w, TimeScheme::Rk4, REFERENCE_SPP).expect("reference run");
         println!(
-            "| {} | rk4 (reference) | {REFERENCE_SPP} | {:+.3e} | 0 | {} | {:.2} |",
+            "| {} | rk4 (reference) | {REFERENCE_SPP} | {:+.3e} | 0 | {} | {:.2} | {} |",
             w.name,
             reference.omega / omega0 - 1.0,
             reference.steps,
-            reference.wall
+            reference.wall,
+            cpu(&reference)
         );
         for scheme in [TimeScheme::Rk4, TimeScheme::Taylor2] {
             for &spp in &spps {
+                if scheme == TimeScheme::Rk4 && spp == REFERENCE_SPP {
+                    continue;
+                }
                 let name = format!("{scheme:?}").to_lowercase();
                 match run(w, scheme, spp) {
                     Ok(r) => {
@@ -153,14 +175,15 @@ fn main() {
                             .fold(0.0, f64::max)
                             / w.amplitude;
                         println!(
-                            "| {} | {name} | {spp} | {:+.3e} | {err:.3e} | {} | {:.2} |",
+                            "| {} | {name} | {spp} | {:+.3e} | {err:.3e} | {} | {:.2} | {} |",
                             w.name,
                             r.omega / omega0 - 1.0,
                             r.steps,
-                            r.wall
+                            r.wall,
+                            cpu(&r)
                         );
                     }
-                    Err(e) => println!("| {} | {name} | {spp} | failed: {e} | | | |", w.name),
+                    Err(e) => println!("| {} | {name} | {spp} | failed: {e} | | | | |", w.name),
                 }
             }
         }

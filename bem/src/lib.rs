@@ -31,11 +31,11 @@
 //! Taylor series ("taylor2": one assembly and LU per step, the phi_t problem
 //! solved on the same factorization gives D^2x/Dt^2 and D^2phi/Dt^2). Measured
 //! (`--example time_accuracy`, one thread, BENCHMARKS.md "Time scheme: accuracy
-//! per second"): a taylor2 step costs 0.27 of an RK4 step, but its time error
-//! falls as dt^2 (frequency error (omega dt)^2/6) against RK4's dt^4, so RK4
-//! reaches every accuracy measured (time errors 4e-2 to 1e-5 of the amplitude,
-//! linear sloshing and a standing wave of ka = 0.2) in 2 to 7 times less wall
-//! time: RK4 stays the default.
+//! per second"): a taylor2 step costs 0.26-0.27 of an RK4 step, but its time
+//! error falls as dt^2 (frequency error about (omega dt)^2/6) against RK4's dt^4,
+//! so RK4 reaches every accuracy measured (time errors 4e-2 to 5e-4 of the
+//! amplitude, linear sloshing and a standing wave of ka = 0.2) in 2.1 to 6.2
+//! times less time (7-9 extrapolated at 1e-4): RK4 stays the default.
 
 #![warn(missing_docs)]
 
