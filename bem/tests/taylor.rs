@@ -1,6 +1,7 @@
 //! Grilli's second-order Taylor-series MEL scheme (`bem.time_scheme = "taylor2"`):
-//! linear sloshing against theory and against its own predicted phase error, and
-//! a piston wave maker against the RK4 run of the same case.
+//! linear sloshing against theory and against its own predicted phase error, a
+//! piston wave maker against the RK4 run of the same case, and its second time
+//! derivatives against the central difference of the first ones.
 
 mod common;
 
@@ -204,4 +205,107 @@ fn taylor2_piston_wave_height_matches_rk4_and_conserves_volume() {
     );
     assert!(dv_t2 < 1e-5, "taylor2 volume drift {dv_t2:.3e}");
     assert!(dv_rk4 < 1e-5, "rk4 volume drift {dv_rk4:.3e}");
+}
+
+/// max_j |a_j - (r_j(+eps) - r_j(-eps))/(2 eps)| / max_j |a_j| for the node and
+/// phi accelerations of `second_rates` against the central difference of the
+/// first-order rates along the flow (states x +- eps Dx/Dt, phi +- eps Dphi/Dt at
+/// t +- eps), over the nodes `range`.
+fn rate_derivative_mismatch(sim: &Simulation, range: std::ops::Range<usize>) -> (f64, f64) {
+    let (m, t, s) = (&sim.model, sim.t, &sim.state);
+    let flow = m.evaluate(t, s, true).expect("flow");
+    let (acc, phi_acc) = m.second_rates(s, &flow).expect("second rates");
+    let eps = 1e-4 * sim.period;
+    let moved = |h: f64| {
+        let mut st = s.clone();
+        for j in 0..st.nodes.len() {
+            st.nodes[j] += h * flow.node_rate[j];
+            st.phi[j] += h * flow.phi_rate[j];
+        }
+        m.evaluate(t + h, &st, false).expect("flow")
+    };
+    let (fp, fm) = (moved(eps), moved(-eps));
+    let (mut da, mut amax, mut dp, mut pmax) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
+    for j in range {
+        let fd = (fp.node_rate[j] - fm.node_rate[j]) / (2.0 * eps);
+        let fdp = (fp.phi_rate[j] - fm.phi_rate[j]) / (2.0 * eps);
+        da = da.max((acc[j] - fd).norm());
+        amax = amax.max(acc[j].norm());
+        dp = dp.max((phi_acc[j] - fdp).abs());
+        pmax = pmax.max(phi_acc[j].abs());
+    }
+    (da / amax, dp / pmax)
+}
+
+/// The second time derivatives of the Taylor scheme (grad phi_t + (grad u) w, the
+/// damping's nu and dnu/dx terms, -g w_y + u.a) are the time derivatives of the
+/// first-order rates along the flow: a standing wave of ka = 0.1 with an absorbing
+/// beach over the right half (strength 1), at t = 0.3 T. Away from the walls (two
+/// nodes each side left out) the node accelerations within 2e-3 of their largest
+/// value and D^2phi/Dt^2 within 5e-4 (measured 9.1e-4 and 7.0e-5: the BEM's phi_tn
+/// against the derivative of its phi_n; without the dnu/dx terms 4.0e-3 and 2.1e-3,
+/// without any damping term 0.18 and 0.26); all nodes within 1e-2 (measured 2.5e-3:
+/// the corners are first-order at the double nodes).
+#[test]
+fn second_rates_are_the_derivative_of_the_rates() {
+    let c = case(
+        r#"
+[tank]
+depth = 1.0
+length = 2.0
+[initial.standing_wave]
+amplitude = 0.0318
+wavelength = 2.0
+[bem]
+nodes_per_wavelength = 40
+beach_length = 1.0
+[output]
+t_end = 100.0
+interval = 0.01
+"#,
+    );
+    let mut sim = Simulation::new(&c, None).expect("set-up");
+    let t = 0.3 * sim.period;
+    sim.advance_to(t).expect("runs");
+    let n = sim.state.nodes.len();
+    let (ea, ep) = rate_derivative_mismatch(&sim, 2..n - 2);
+    let (ca, cp) = rate_derivative_mismatch(&sim, 0..n);
+    eprintln!("standing wave + beach: interior mismatch {ea:.2e} (nodes), {ep:.2e} (phi); all nodes {ca:.2e}, {cp:.2e}");
+    assert!(ea < 2e-3 && ep < 5e-4, "{ea:.3e} {ep:.3e}");
+    assert!(ca < 1e-2 && cp < 1e-2, "{ca:.3e} {cp:.3e}");
+}
+
+/// The same for a piston (S/H = 0.02, kH = 1, ramp 4 s, 1.7 T) at t = 1.5 T: the
+/// paddle's acceleration enters through phi_t. Measured 2.9e-4 and 1.4e-6 away
+/// from the walls, 4.5e-3 at all nodes (the paddle corner).
+#[test]
+fn second_rates_are_the_derivative_of_the_rates_at_a_piston() {
+    let lambda = 2.0 * std::f64::consts::PI;
+    let c = case(&format!(
+        r#"
+[tank]
+depth = 1.0
+length = 12.0
+[wavemaker.piston]
+stroke = 0.02
+wavelength = {lambda}
+ramp = 4.0
+[bem]
+nodes_per_wavelength = 25
+[output]
+t_end = 100.0
+interval = 0.01
+"#
+    ));
+    let mut sim = Simulation::new(&c, None).expect("set-up");
+    let t = 1.5 * sim.period;
+    sim.advance_to(t).expect("runs");
+    let n = sim.state.nodes.len();
+    let (ea, ep) = rate_derivative_mismatch(&sim, 2..n - 2);
+    let (ca, cp) = rate_derivative_mismatch(&sim, 0..n);
+    eprintln!(
+        "piston: interior mismatch {ea:.2e} (nodes), {ep:.2e} (phi); all nodes {ca:.2e}, {cp:.2e}"
+    );
+    assert!(ea < 2e-3 && ep < 5e-4, "{ea:.3e} {ep:.3e}");
+    assert!(ca < 1e-2 && cp < 1e-2, "{ca:.3e} {cp:.3e}");
 }
