@@ -300,31 +300,31 @@ pub fn packet(
             false,
         )?;
     }
-    // Fig. 15 left: the free surfaces at the last snapshot time each run reached.
+    // Fig. 15 left: the BEM's last free surface (at its overturning, the nodes in their
+    // order, so that an overturned crest is drawn as one) and each other run's snapshot
+    // nearest that time.
     let mut series = Vec::new();
     let mut when = String::new();
-    for (k, r) in std::iter::once(&bem).chain(&others).enumerate() {
-        let sdir = r.dir.join("surface");
-        let Ok(rd) = std::fs::read_dir(&sdir) else {
-            continue;
-        };
-        let mut files: Vec<(Real, PathBuf)> = rd
-            .filter_map(|e| e.ok())
-            .filter_map(|e| {
-                let p = e.path();
-                let t: Real = p.file_stem()?.to_str()?.parse().ok()?;
-                Some((t, p))
-            })
-            .collect();
-        files.sort_by(|a, b| a.0.total_cmp(&b.0));
-        if let Some((t, p)) = files.last() {
+    let t_ref = snapshot_files(&bem.dir, "surface").last().map(|f| f.0);
+    if let Some(t_ref) = t_ref {
+        for (k, r) in std::iter::once(&bem).chain(&others).enumerate() {
+            let files = snapshot_files(&r.dir, "surface");
+            let Some((t, p)) = files
+                .iter()
+                .min_by(|a, b| (a.0 - t_ref).abs().total_cmp(&(b.0 - t_ref).abs()))
+            else {
+                continue;
+            };
+            if (t - t_ref).abs() > 0.5 * ts {
+                continue;
+            }
             let (_, rows) = csv_rows(p)?;
             let _ = write!(when, "{} at t sqrt(g/H) = {:.2}; ", r.label, t / ts);
             series.push(Series {
                 label: format!("{} t={:.2}", r.label, t / ts),
                 points: rows
                     .iter()
-                    .filter(|r| r[1].is_finite() && r[0] > 6.0 * h)
+                    .filter(|r| r[1].is_finite() && r[0] > FOCUS_WINDOW.0 * h)
                     .map(|r| (r[0] / h, r[1] / h))
                     .collect(),
                 colour: k,
@@ -426,7 +426,8 @@ pub fn packet(
         });
     if let Some(r) = finest {
         let files = snapshot_files(&r.dir, "particles");
-        if let Some((tp, p)) = files.last() {
+        let mut drawn = Vec::new();
+        for (tp, p) in &files {
             let (names, cols) = read_csv(p).with_context(|| format!("reading {}", p.display()))?;
             let col = |n: &str| names.iter().position(|x| x == n);
             if let (Some(ix), Some(iy), Some(iw)) = (col("x"), col("y"), col("vorticity")) {
@@ -454,8 +455,9 @@ pub fn packet(
                     .filter(|p| p.0 >= xr.0 && p.0 <= xr.1)
                     .map(|p| p.1)
                     .fold(0.0, Real::max);
+                let name = format!("vorticity_t{:.0}", tp / ts);
                 crate::plot::scatter_figure(
-                    &fig_dir.join("vorticity_after_plunge"),
+                    &fig_dir.join(&name),
                     &format!(
                         "vorticity omega sqrt(H/g), {} at t sqrt(g/H) = {:.2} (Fig. 15 right)",
                         r.label,
@@ -467,12 +469,18 @@ pub fn packet(
                     scale,
                     "",
                 )?;
-                vort_note = format!(
-                    "`figures/vorticity_after_plunge.png` (Fig. 15 right: {} at t sqrt(g/H) = {:.2}, colour scale +-{scale:.2} in omega sqrt(H/g), the 99th percentile of |omega| in view)",
+                drawn.push(format!(
+                    "`figures/{name}.png` ({} at t sqrt(g/H) = {:.2}, colour scale +-{scale:.2} in omega sqrt(H/g), the 99th percentile of |omega| in view)",
                     r.label,
                     tp / ts
-                );
+                ));
             }
+        }
+        if !drawn.is_empty() {
+            vort_note = format!(
+                "the vorticity after the plunge (Fig. 15 right): {}",
+                drawn.join(", ")
+            );
         }
     }
     let _ = writeln!(md, "\nFigures: `figures/probe_P*.png` (Fig. 13), `figures/surface_at_plunge.png` (Fig. 15 left: {when}), {vort_note}.");

@@ -64,8 +64,13 @@ pub fn line_figure(
 /// A tick label with three significant digits (log axes otherwise print
 /// 0.30000000000000004).
 fn significant(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
+    // A tick at zero computed as 1e-9 would print as 0.00000000139.
+    if v.abs() < 1e-8 || !v.is_finite() {
+        return if v.is_finite() {
+            "0".into()
+        } else {
+            format!("{v}")
+        };
     }
     let d = (2 - v.abs().log10().floor() as i32).max(0) as usize;
     let s = format!("{v:.d$}");

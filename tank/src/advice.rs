@@ -379,6 +379,10 @@ pub struct BemQuantities {
     pub dt: Option<Real>,
     /// Time steps to t_end.
     pub steps: Option<u64>,
+    /// The cost of one step of the case's time scheme over one RK4 step (what
+    /// `nwt check --calibrate` measures): 1 for RK4, 0.27 for the Taylor series
+    /// (BENCHMARKS.md, "Time scheme: accuracy per second": 0.26-0.27 measured).
+    pub step_cost_factor: Real,
 }
 
 /// Wall time and memory from measured costs.
@@ -749,6 +753,10 @@ fn bem_quantities(case: &Case, wave: Option<&WaveQuantities>) -> Option<BemQuant
         nodes: along + bottom + vertical + end_wall,
         dt,
         steps: dt.map(|dt| count(case.output.t_end / dt)),
+        step_cost_factor: match params.time_scheme {
+            crate::case::TimeScheme::Rk4 => 1.0,
+            crate::case::TimeScheme::Taylor2 => 0.27,
+        },
     })
 }
 
@@ -768,7 +776,7 @@ fn cost_estimate(
         .map(|q| q.particles as Real * c.bytes_per_particle);
     let bem_wall_time = bem.filter(|_| c.bem_time_known()).and_then(|q| {
         q.steps
-            .map(|s| s as Real * c.bem_step_us(q.nodes as Real) * 1e-6)
+            .map(|s| s as Real * q.step_cost_factor * c.bem_step_us(q.nodes as Real) * 1e-6)
     });
     let bem_memory = bem
         .filter(|_| known(c.bytes_per_bem_node2))

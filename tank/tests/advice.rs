@@ -570,6 +570,20 @@ fn costs_give_wall_time_and_memory_and_unknown_says_calibrate() {
         .cost
         .wall_time
         .is_none());
+    // The Taylor scheme's step is 0.27 of the calibrated RK4 step (BENCHMARKS.md).
+    let taylor = table_case("IW_04", &["bem.time_scheme=\"taylor2\""]);
+    let (r, t) = (
+        advise(&case, Solver::Bem, Some(&costs)).cost.bem_wall_time,
+        advise(&taylor, Solver::Bem, Some(&costs))
+            .cost
+            .bem_wall_time,
+    );
+    let (r, t) = (r.expect("rk4 estimate"), t.expect("taylor estimate"));
+    assert!(
+        (t / r - 0.27).abs() < 1e-9,
+        "taylor2 / rk4 estimate {}",
+        t / r
+    );
 }
 
 /// BEM nodes: free surface and bottom at lambda/npw, the two walls at min(that, H/10).
