@@ -390,21 +390,22 @@ pub fn packet(
             );
         }
     }
-    // The free surface near the focus at the last snapshot the BEM reached.
+    // The free surface near the focus at the last requested snapshot before the BEM
+    // stopped (not the overturning surface it writes at the stop).
     let bem_snaps = snapshot_files(&bem.dir, "surface");
     let t_stop = bem.summary.t_end;
-    if let Some((tsnap, bpath)) = bem_snaps
-        .iter()
-        .rev()
-        .find(|(t, _)| *t <= t_stop + 1e-9 && *t > 0.0)
-    {
+    if let Some((tsnap, bpath)) = bem_snaps.iter().rev().find(|(t, _)| {
+        *t > 0.0
+            && *t < t_stop - 0.1 * ts
+            && case.output.snapshots.iter().any(|s| (s - t).abs() < 1e-3)
+    }) {
         let reference = surface(bpath)?;
         let xr = (FOCUS_WINDOW.0 * h, FOCUS_WINDOW.1 * h);
         let _ = writeln!(md, "\nFree surface near the focus, x/H in [{}, {}], at t sqrt(g/H) = {:.2} (the BEM's last snapshot; the paper's Fig. 14: eps_R = 0.41, 0.24, 0.15, 0.13 at H/dx = 25, 50, 100, 200):\n\n| run | H/dx | eps_R |\n|---|---|---|", FOCUS_WINDOW.0, FOCUS_WINDOW.1, tsnap / ts);
         for r in &others {
             let f = snapshot_files(&r.dir, "surface")
                 .into_iter()
-                .find(|(t, _)| (t - tsnap).abs() < 1e-6);
+                .find(|(t, _)| (t - tsnap).abs() < 1e-3);
             let e = match f {
                 Some((_, p)) => {
                     format!("{:.3}", relative_error(&surface(&p)?, &reference, Some(xr)))

@@ -95,7 +95,7 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
             next_output += interval;
         }
         while next_snapshot < snapshots.len() && t >= snapshots[next_snapshot] - 0.5 * c.sph.dt {
-            write_snapshot(&c, out_dir, t)?;
+            write_snapshot(&c, out_dir, snapshots[next_snapshot])?;
             next_snapshot += 1;
         }
         // The SPH's particles, in the tank's x.
@@ -200,7 +200,10 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
 }
 
 /// The coupled free surface: the BEM's nodes left of where the SPH is trusted, the SPH's profile (spacing dx) right of it.
-fn write_snapshot(c: &Coupled, dir: &Path, t: Real) -> std::io::Result<()> {
+/// Writes the coupled free surface, named by the time requested (as the SPH's and
+/// the BEM's snapshots, so that the three can be compared), taken at the step `c.t()`
+/// nearest it (said in the header).
+fn write_snapshot(c: &Coupled, dir: &Path, requested: Real) -> std::io::Result<()> {
     let field = c.sph_field();
     let from = c.sph_from();
     let mut xs: Vec<Real> = Vec::new();
@@ -222,10 +225,13 @@ fn write_snapshot(c: &Coupled, dir: &Path, t: Real) -> std::io::Result<()> {
     }
     write_surface(
         dir,
-        t,
+        requested,
         &xs,
         &eta,
-        "coupled: BEM-MEL nodes left of the moving wall + 3h, SPH fill-fraction profile right of it",
+        &format!(
+            "coupled free surface at t = {:.6} s (requested {requested} s): BEM-MEL nodes left of the moving wall + 3h, SPH fill-fraction profile right of it",
+            c.t()
+        ),
     )?;
     Ok(())
 }
