@@ -264,8 +264,13 @@ pub fn packet(
                 a.summary.threads,
                 b.summary.threads
             );
-            if let Some(m) = b.summary.extra.get("mass_balance_relative") {
-                let _ = writeln!(md, "\nCoupled H/dx = {r}: largest |mass in - SPH mass change| over the largest |mass in| = {m}.");
+            if let Some(m) = b
+                .summary
+                .extra
+                .get("mass_balance_relative")
+                .and_then(|v| v.as_f64())
+            {
+                let _ = writeln!(md, "\nCoupled H/dx = {r}: largest |mass in - SPH mass change| over the largest |mass in| = {:.2}% (the target: 1%).", 100.0 * m);
             }
         }
     }
