@@ -406,7 +406,7 @@ pub fn packet(
     }) {
         let reference = surface(bpath)?;
         let xr = (FOCUS_WINDOW.0 * h, FOCUS_WINDOW.1 * h);
-        let _ = writeln!(md, "\nFree surface near the focus, x/H in [{}, {}], at t sqrt(g/H) = {:.2} (the BEM's last snapshot; the paper's Fig. 14: eps_R = 0.41, 0.24, 0.15, 0.13 at H/dx = 25, 50, 100, 200):\n\n| run | H/dx | eps_R |\n|---|---|---|", FOCUS_WINDOW.0, FOCUS_WINDOW.1, tsnap / ts);
+        let _ = writeln!(md, "\nFree surface near the focus, x/H in [{}, {}], at t sqrt(g/H) = {:.2} (the last requested snapshot before the BEM overturned; the paper's Fig. 14: eps_R = 0.41, 0.24, 0.15, 0.13 at H/dx = 25, 50, 100, 200):\n\n| run | H/dx | eps_R |\n|---|---|---|", FOCUS_WINDOW.0, FOCUS_WINDOW.1, tsnap / ts);
         for r in &others {
             let f = snapshot_files(&r.dir, "surface")
                 .into_iter()
@@ -420,19 +420,20 @@ pub fn packet(
             let _ = writeln!(md, "| {} | {} | {e} |", r.label, r.summary.resolution);
         }
     }
-    // Fig. 15 right: the vorticity of the finest run that wrote particles.
+    // Fig. 15 right: the vorticity of the finest pure SPH and the finest coupled run
+    // that wrote particles, at every particle snapshot time they reached.
     let mut vort_note = String::from("no run wrote output.particle_snapshots");
-    let finest = others
-        .iter()
-        .filter(|r| !snapshot_files(&r.dir, "particles").is_empty())
-        .max_by(|a, b| {
-            (a.summary.resolution, a.summary.solver == "sph")
-                .partial_cmp(&(b.summary.resolution, b.summary.solver == "sph"))
-                .unwrap_or(std::cmp::Ordering::Equal)
-        });
-    if let Some(r) = finest {
+    let mut drawn = Vec::new();
+    for solver in ["sph", "coupled"] {
+        let Some(r) = others
+            .iter()
+            .filter(|r| r.summary.solver == solver)
+            .filter(|r| !snapshot_files(&r.dir, "particles").is_empty())
+            .max_by(|a, b| a.summary.resolution.total_cmp(&b.summary.resolution))
+        else {
+            continue;
+        };
         let files = snapshot_files(&r.dir, "particles");
-        let mut drawn = Vec::new();
         for (tp, p) in &files {
             let (names, cols) = read_csv(p).with_context(|| format!("reading {}", p.display()))?;
             let col = |n: &str| names.iter().position(|x| x == n);
@@ -461,7 +462,7 @@ pub fn packet(
                     .filter(|p| p.0 >= xr.0 && p.0 <= xr.1)
                     .map(|p| p.1)
                     .fold(0.0, Real::max);
-                let name = format!("vorticity_t{:.0}", tp / ts);
+                let name = format!("vorticity_{}_t{:.0}", r.label, tp / ts);
                 crate::plot::scatter_figure(
                     &fig_dir.join(&name),
                     &format!(
@@ -482,12 +483,12 @@ pub fn packet(
                 ));
             }
         }
-        if !drawn.is_empty() {
-            vort_note = format!(
-                "the vorticity after the plunge (Fig. 15 right): {}",
-                drawn.join(", ")
-            );
-        }
+    }
+    if !drawn.is_empty() {
+        vort_note = format!(
+            "the vorticity after the plunge (Fig. 15 right): {}",
+            drawn.join(", ")
+        );
     }
     let _ = writeln!(md, "\nFigures: `figures/probe_P*.png` (Fig. 13), `figures/surface_at_plunge.png` (Fig. 15 left: {when}), {vort_note}.");
     write_atomic(&out.join("packet.md"), md.as_bytes())?;
