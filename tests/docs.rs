@@ -91,6 +91,7 @@ focus_t = 16.6
 focus_amplitude = 0.15
 spectrum = "constant_amplitude"
 ramp = 1.6
+break_x = 13.0
 [coupling]
 x_c = 8.0
 overlap = 1.5

@@ -1171,10 +1171,10 @@ fn coupling_warnings(case: &Case, wave: Option<&WaveQuantities>, out: &mut Vec<W
                     num(w.wavelength / h)
                 ),
                 reason: format!(
-                    "the relaxation zone blends the SPH's velocities into the BEM's over L_o;                      over less than {OVERLAP_WAVELENGTHS_MIN} of a wavelength the weight changes                      within half a wave and the zone reflects part of it (Jacobsen et al. 2012                      use zones of one to two wavelengths; DESIGN section 6)"
+                    "the relaxation zone blends the SPH's velocities into the BEM's over L_o; over less than {OVERLAP_WAVELENGTHS_MIN} of a wavelength the weight changes within half a wave and the zone reflects part of it (Jacobsen et al. 2012 use zones of one to two wavelengths; DESIGN section 6)"
                 ),
                 fix: format!(
-                    "coupling.overlap = {} (half a wavelength), moving coupling.x_c = {} if the                      SPH domain should keep its end",
+                    "coupling.overlap = {} (half a wavelength), moving coupling.x_c = {} if the SPH domain should keep its end",
                     num(min),
                     num((c.x_c - (min - c.overlap)).max(0.0))
                 ),
@@ -1183,20 +1183,26 @@ fn coupling_warnings(case: &Case, wave: Option<&WaveQuantities>, out: &mut Vec<W
     }
     if let Some(WavemakerSpec::Packet(p)) = &case.wavemaker {
         let (lo, hi) = (c.x_c + c.overlap, case.tank.length);
-        if !(p.focus_x > lo && p.focus_x < hi) {
+        let xb = p.expected_break_x();
+        let which = if p.break_x.is_some() {
+            "is expected to overturn (wavemaker.packet.break_x)"
+        } else {
+            "focuses by linear theory (and is taken to break: set wavemaker.packet.break_x to where a BEM run overturns)"
+        };
+        if !(xb > lo && xb < hi) {
             out.push(Warning {
                 code: "breaking-outside-sph",
                 message: format!(
-                    "the packet focuses (and is made to break) at x_b = {} m, outside the SPH                      domain beyond the overlap zone ({} m to {} m)",
-                    num(p.focus_x),
+                    "the packet {which} at x = {} m, outside the SPH domain beyond the overlap zone ({} m to {} m)",
+                    num(xb),
                     num(lo),
                     num(hi)
                 ),
-                reason: "the coupled tank gives the breaking wave to the SPH: the BEM cannot go                          past an overturning crest, and in the overlap zone the SPH is held to                          the BEM's flow (the paper's Section 3.3 and conclusion)"
+                reason: "the coupled tank gives the breaking wave to the SPH: the BEM cannot go past an overturning crest, and in the overlap zone the SPH is held to the BEM's flow (the paper's Section 3.3 and conclusion)"
                     .into(),
                 fix: format!(
-                    "coupling.x_c below {} m (x_b minus the overlap, minus a wavelength of                      margin), or the focus inside ({} m, {} m)",
-                    num(p.focus_x - c.overlap - wave.map_or(h, |w| w.wavelength)),
+                    "coupling.x_c below {} m (that x minus the overlap, minus a wavelength of margin), or the breaking inside ({} m, {} m)",
+                    num(xb - c.overlap - wave.map_or(h, |w| w.wavelength)),
                     num(lo),
                     num(hi)
                 ),
@@ -1509,6 +1515,18 @@ mod tests {
         // The focus (12 H) inside the overlap zone [11, 13]: outside the free SPH domain.
         let outside = codes(&coupled_packet(11.0, 2.0));
         assert!(outside.contains(&"breaking-outside-sph"), "{outside:?}");
+        // A linear focus upstream of the SPH with its measured overturning inside it
+        // (as cases/packet.toml): silent; the same overturning point in the overlap: warns.
+        let mut shifted = coupled_packet(9.6, 1.6);
+        if let Some(WavemakerSpec::Packet(p)) = shifted.wavemaker.as_mut() {
+            p.focus_x = 10.1;
+            p.break_x = Some(11.98);
+        }
+        assert!(!codes(&shifted).contains(&"breaking-outside-sph"));
+        if let Some(WavemakerSpec::Packet(p)) = shifted.wavemaker.as_mut() {
+            p.break_x = Some(10.5);
+        }
+        assert!(codes(&shifted).contains(&"breaking-outside-sph"));
         // The same case run with the SPH or the BEM alone has no coupled warnings.
         for solver in [Solver::Sph, Solver::Bem] {
             let other = advise(&coupled_packet(11.0, 1.0), solver, None).codes();

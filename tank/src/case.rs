@@ -999,6 +999,15 @@ impl Case {
                 "the focus must lie inside the tank, 0 < x_b < length (m)",
             ));
         }
+        if let Some(b) = p.break_x {
+            if !(b.is_finite() && b > 0.0 && b < len) {
+                return Err(bad(
+                    "break_x",
+                    b.to_string(),
+                    "the expected overturning must lie inside the tank, 0 < x < length (m)",
+                ));
+            }
+        }
         if !(p.focus_t.is_finite() && p.focus_t > 0.0) {
             return Err(bad(
                 "focus_t",

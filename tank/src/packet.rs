@@ -53,6 +53,19 @@ pub struct PacketSpec {
     /// Ramp duration tau (s) of eq. (A.3) applied to the whole paddle signal; 0 for none.
     #[serde(default)]
     pub ramp: Real,
+    /// Where the packet is expected to overturn (m), if measured (a BEM run of the
+    /// case): a steep packet overturns downstream of its linear focus (amplitude
+    /// dispersion), so the adviser checks this point against the coupled SPH domain.
+    /// Default: the linear focus, focus_x. Only the adviser reads it.
+    #[serde(default)]
+    pub break_x: Option<Real>,
+}
+
+impl PacketSpec {
+    /// Where the packet is expected to overturn (m): `break_x`, or the linear focus.
+    pub fn expected_break_x(&self) -> Real {
+        self.break_x.unwrap_or(self.focus_x)
+    }
 }
 
 fn default_components() -> usize {
@@ -193,6 +206,7 @@ mod tests {
             focus_amplitude: 0.2,
             spectrum,
             ramp: 0.0,
+            break_x: None,
         }
     }
 
