@@ -191,7 +191,7 @@ pub(crate) fn run_cached(
 }
 
 /// A snapshot as a signal with strictly increasing x (sorted; repeated x dropped).
-fn surface_signal(path: &Path) -> Result<Signal> {
+pub(crate) fn surface_signal(path: &Path) -> Result<Signal> {
     let (_, c) = read_csv(path).with_context(|| format!("reading {}", path.display()))?;
     if c.len() < 2 {
         bail!("{}: expected columns x,eta", path.display());

@@ -34,39 +34,6 @@ const CONVERGENCE_PROBE: &str = "P8";
 /// the linear focus x_b = 12 H.
 const FOCUS_WINDOW: (Real, Real) = (10.0, 14.0);
 
-/// The snapshot times (s) of `dir/sub/*.csv`, sorted, with their files.
-fn snapshot_files(dir: &Path, sub: &str) -> Vec<(Real, PathBuf)> {
-    let Ok(rd) = std::fs::read_dir(dir.join(sub)) else {
-        return Vec::new();
-    };
-    let mut files: Vec<(Real, PathBuf)> = rd
-        .filter_map(|e| e.ok())
-        .filter_map(|e| {
-            let p = e.path();
-            let t: Real = p.file_stem()?.to_str()?.parse().ok()?;
-            Some((t, p))
-        })
-        .collect();
-    files.sort_by(|a, b| a.0.total_cmp(&b.0));
-    files
-}
-
-/// A free-surface snapshot as a signal of x (finite points, sorted).
-fn surface(p: &Path) -> Result<Signal> {
-    let (_, rows) = csv_rows(p)?;
-    let mut pts: Vec<(Real, Real)> = rows
-        .iter()
-        .filter(|r| r.len() >= 2 && r[0].is_finite() && r[1].is_finite())
-        .map(|r| (r[0], r[1]))
-        .collect();
-    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-    pts.dedup_by(|a, b| a.0 <= b.0);
-    Ok(Signal::new(
-        pts.iter().map(|p| p.0).collect(),
-        pts.iter().map(|p| p.1).collect(),
-    ))
-}
-
 struct Run {
     label: String,
     dir: PathBuf,
@@ -310,10 +277,12 @@ pub fn packet(
     // nearest that time.
     let mut series = Vec::new();
     let mut when = String::new();
-    let t_ref = snapshot_files(&bem.dir, "surface").last().map(|f| f.0);
+    let t_ref = crate::report::snapshots_in(&bem.dir, "surface")
+        .last()
+        .map(|f| f.0);
     if let Some(t_ref) = t_ref {
         for (k, r) in std::iter::once(&bem).chain(&others).enumerate() {
-            let files = snapshot_files(&r.dir, "surface");
+            let files = crate::report::snapshots_in(&r.dir, "surface");
             let Some((t, p)) = files
                 .iter()
                 .min_by(|a, b| (a.0 - t_ref).abs().total_cmp(&(b.0 - t_ref).abs()))
@@ -397,23 +366,26 @@ pub fn packet(
     }
     // The free surface near the focus at the last requested snapshot before the BEM
     // stopped (not the overturning surface it writes at the stop).
-    let bem_snaps = snapshot_files(&bem.dir, "surface");
+    let bem_snaps = crate::report::snapshots_in(&bem.dir, "surface");
     let t_stop = bem.summary.t_end;
     if let Some((tsnap, bpath)) = bem_snaps.iter().rev().find(|(t, _)| {
         *t > 0.0
             && *t < t_stop - 0.1 * ts
             && case.output.snapshots.iter().any(|s| (s - t).abs() < 1e-3)
     }) {
-        let reference = surface(bpath)?;
+        let reference = crate::compare::surface_signal(bpath)?;
         let xr = (FOCUS_WINDOW.0 * h, FOCUS_WINDOW.1 * h);
         let _ = writeln!(md, "\nFree surface near the focus, x/H in [{}, {}], at t sqrt(g/H) = {:.2} (the last requested snapshot before the BEM overturned; the paper's Fig. 14: eps_R = 0.41, 0.24, 0.15, 0.13 at H/dx = 25, 50, 100, 200):\n\n| run | H/dx | eps_R |\n|---|---|---|", FOCUS_WINDOW.0, FOCUS_WINDOW.1, tsnap / ts);
         for r in &others {
-            let f = snapshot_files(&r.dir, "surface")
+            let f = crate::report::snapshots_in(&r.dir, "surface")
                 .into_iter()
                 .find(|(t, _)| (t - tsnap).abs() < 1e-3);
             let e = match f {
                 Some((_, p)) => {
-                    format!("{:.3}", relative_error(&surface(&p)?, &reference, Some(xr)))
+                    format!(
+                        "{:.3}",
+                        relative_error(&crate::compare::surface_signal(&p)?, &reference, Some(xr))
+                    )
                 }
                 None => "no snapshot".into(),
             };
@@ -428,12 +400,12 @@ pub fn packet(
         let Some(r) = others
             .iter()
             .filter(|r| r.summary.solver == solver)
-            .filter(|r| !snapshot_files(&r.dir, "particles").is_empty())
+            .filter(|r| !crate::report::snapshots_in(&r.dir, "particles").is_empty())
             .max_by(|a, b| a.summary.resolution.total_cmp(&b.summary.resolution))
         else {
             continue;
         };
-        let files = snapshot_files(&r.dir, "particles");
+        let files = crate::report::snapshots_in(&r.dir, "particles");
         for (tp, p) in &files {
             let (names, cols) = read_csv(p).with_context(|| format!("reading {}", p.display()))?;
             let col = |n: &str| names.iter().position(|x| x == n);

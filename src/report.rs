@@ -524,7 +524,12 @@ fn columns_against_first(
 
 /// A run's free-surface snapshots `surface/<t>.csv`, by time.
 pub fn snapshots(dir: &Path) -> Vec<(Real, std::path::PathBuf)> {
-    let mut snaps: Vec<(Real, std::path::PathBuf)> = std::fs::read_dir(dir.join("surface"))
+    snapshots_in(dir, "surface")
+}
+
+/// The snapshots `<t>.csv` of `dir/sub` (surface/ or particles/), sorted by time.
+pub fn snapshots_in(dir: &Path, sub: &str) -> Vec<(Real, std::path::PathBuf)> {
+    let mut snaps: Vec<(Real, std::path::PathBuf)> = std::fs::read_dir(dir.join(sub))
         .map(|rd| {
             rd.filter_map(|e| e.ok())
                 .filter_map(|e| {
