@@ -124,9 +124,23 @@ pub(crate) fn closing_paragraph(s: &Summary, out: &Path) -> String {
             },
             None => String::new(),
         };
+        // The wall's SPH keeps its particles (the drift is the scheme's); the buffer
+        // makes and removes them (the balance below is its check).
+        let drift = match s
+            .extra
+            .get("buffer_particles_created")
+            .and_then(|v| v.as_u64())
+        {
+            Some(n) => format!(
+                "buffer: {n} particles made, {} removed ({} above the BEM's surface); ",
+                get("buffer_particles_removed"),
+                get("buffer_particles_removed_above_the_bem_surface")
+            ),
+            None => format!("SPH mass drift {:.2e}; ", get("sph_mass_drift")),
+        };
         return format!(
             "{} (coupled, {what} and {} BEM nodes, H/dx {}): {} at t = {:.4} s after {} SPH steps of {:.4e} s and {} BEM steps \
-             in {:.2} s wall time on {} threads (SPH {:.1} s, BEM {:.1} s); {sleep}SPH mass drift {:.2e}; \
+             in {:.2} s wall time on {} threads (SPH {:.1} s, BEM {:.1} s); {sleep}{drift}\
              mass through the coupling boundary against the SPH side's change: largest difference {:.3} of the largest inflow. Outputs in {}.",
             s.case,
             s.nodes.unwrap_or(0),
@@ -140,7 +154,6 @@ pub(crate) fn closing_paragraph(s: &Summary, out: &Path) -> String {
             s.threads,
             get("sph_wall_time"),
             get("bem_wall_time"),
-            get("sph_mass_drift"),
             get("mass_balance_relative"),
             out.display()
         );

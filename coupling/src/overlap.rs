@@ -40,6 +40,9 @@ pub struct Slice {
     pub mean_u: Vec<Real>,
     /// Still water depth (m).
     pub depth: Real,
+    /// Pressure over density at column i, level j, as `u` (m^2/s^2); empty if not
+    /// sampled (see [`Slice::with_pressure`]).
+    pub p: Vec<Real>,
 }
 
 impl Slice {
@@ -81,7 +84,15 @@ impl Slice {
             u,
             mean_u,
             depth,
+            p: vec![],
         }
+    }
+
+    /// The slice with the pressure over density at [`Slice::points`] (m^2/s^2).
+    pub fn with_pressure(mut self, p: Vec<Real>) -> Self {
+        assert_eq!(p.len(), self.u.len(), "one pressure per sampling point");
+        self.p = p;
+        self
     }
 
     /// The four columns around x and their cubic Lagrange weights (x clamped to the
@@ -144,19 +155,41 @@ impl Slice {
         self.interpolate(x, |k| (self.depth + self.eta[k]) * self.mean_u[k])
     }
 
-    fn column_velocity(&self, i: usize, y: Real) -> Vec2 {
+    /// Level index and weight of height y in column i: linear in s between the
+    /// levels, extrapolated below the first and above the last (to s = 1.1).
+    fn level(&self, i: usize, y: Real) -> (usize, Real) {
         let n = self.levels;
         let s = ((y + self.depth) / (self.depth + self.eta[i])).clamp(0.0, 1.1);
         let f = (s * n as Real - 0.5).clamp(0.0, (n - 1) as Real + 0.6 * n as Real);
         let j = (f.floor() as usize).min(n - 2);
-        let w = f - j as Real;
-        let col = &self.u[i * n..(i + 1) * n];
+        (j, f - j as Real)
+    }
+
+    fn column_velocity(&self, i: usize, y: Real) -> Vec2 {
+        let (j, w) = self.level(i, y);
+        let col = &self.u[i * self.levels..(i + 1) * self.levels];
+        (1.0 - w) * col[j] + w * col[j + 1]
+    }
+
+    fn column_pressure(&self, i: usize, y: Real) -> Real {
+        let (j, w) = self.level(i, y);
+        let col = &self.p[i * self.levels..(i + 1) * self.levels];
         (1.0 - w) * col[j] + w * col[j + 1]
     }
 
     /// Velocity (m/s) at a point: linear in s along the four nearest columns, cubic between them.
     pub fn velocity_at(&self, p: Vec2) -> Vec2 {
         self.interpolate(p.x, |k| self.column_velocity(k, p.y))
+    }
+
+    /// Pressure over density (m^2/s^2) at p, interpolated as the velocity; needs a
+    /// slice made [`Slice::with_pressure`].
+    pub fn pressure_at(&self, p: Vec2) -> Real {
+        assert!(
+            !self.p.is_empty(),
+            "the slice was sampled without its pressure"
+        );
+        self.interpolate(p.x, |k| self.column_pressure(k, p.y))
     }
 }
 
@@ -193,6 +226,11 @@ impl TimeWindow {
     pub fn flux_at(&self, x: Real, t: Real) -> Real {
         let w = self.weight(t);
         (1.0 - w) * self.a.flux_at(x) + w * self.b.flux_at(x)
+    }
+    /// Pressure over density (m^2/s^2) at p and t, linear in time.
+    pub fn pressure_at(&self, p: Vec2, t: Real) -> Real {
+        let w = self.weight(t);
+        (1.0 - w) * self.a.pressure_at(p) + w * self.b.pressure_at(p)
     }
 }
 

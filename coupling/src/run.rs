@@ -133,8 +133,13 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     }
     if let Some((x, tb)) = c.bem_stopped {
         if status == "completed" {
+            let then = if c.buffer_log.closed_at.is_some() {
+                "the buffer's flow was brought to rest and a wall at rest closed the SPH domain"
+            } else {
+                "the SPH went on alone behind a wall brought to rest"
+            };
             status = format!(
-                "completed (the BEM overturned in its sponge at x/H = {:.3}, t sqrt(g/H) = {:.3}; the SPH went on alone behind a wall brought to rest)",
+                "completed (the BEM overturned beyond the overlap at x/H = {:.3}, t sqrt(g/H) = {:.3}; {then})",
                 x / case.depth(),
                 tb / case.time_scale()
             );
@@ -146,10 +151,23 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     let mut put = |k: &str, v: serde_json::Value| {
         extra.insert(k.to_owned(), v);
     };
-    put(
-        "coupling_boundary",
-        "moving wall: a piston ghost wall at x_c + X(t), dX/dt = the BEM's depth-averaged velocity at the wall; velocities relaxed toward the BEM's in [x_c, x_c + L_o] (Jacobsen et al. 2012 weight)".into(),
-    );
+    match case.coupling.as_ref().map(|c| c.boundary) {
+        Some(tank::case::CouplingBoundary::Buffer) => {
+            put(
+                "coupling_boundary",
+                "inflow/outflow buffer: particles left of x_c moving with the BEM's velocity, their density from the BEM's pressure, made at the buffer's left edge from the BEM's inflow and removed when they leave it; velocities relaxed toward the BEM's in [x_c, x_c + L_o] (Jacobsen et al. 2012 weight)".into(),
+            );
+            let log = c.buffer_log;
+            put("buffer_particles_created", log.created.into());
+            put("buffer_particles_removed", log.removed.into());
+            put("buffer_particles_removed_above_the_bem_surface", log.removed_above.into());
+            put("buffer_closed_by_a_wall_at_s", log.closed_at.into());
+        }
+        _ => put(
+            "coupling_boundary",
+            "moving wall: a piston ghost wall at x_c + X(t), dX/dt = the BEM's depth-averaged velocity at the wall; velocities relaxed toward the BEM's in [x_c, x_c + L_o] (Jacobsen et al. 2012 weight)".into(),
+        ),
+    }
     put("x_c", c.spec.x_c.into());
     put(
         "particles_pushed_back_in_front_of_the_wall",
@@ -182,7 +200,9 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         "mass_balance_relative",
         (if max_in > 0.0 { max_err / max_in } else { 0.0 }).into(),
     );
-    put("sph_mass_drift", ((c.sph.mass() - mass0) / mass0).into());
+    if c.buffer_log.created == 0 && c.buffer_log.removed == 0 {
+        put("sph_mass_drift", ((c.sph.mass() - mass0) / mass0).into());
+    }
     put("t_nd", (c.t() / case.time_scale()).into());
     put("wall_travel_max_m", c.spec.max_travel(h).into());
     let summary = Summary {

@@ -1,25 +1,43 @@
 //! The coupled tank: one BEM simulation of the far field, one SPH simulation of
 //! the near field, and their synchronization in time.
 //!
-//! # The coupling boundary: a moving wall
+//! # The coupling boundary: an inflow/outflow buffer, or a moving wall
 //!
-//! DESIGN section 6 allows an inflow/outflow buffer or a moving wall. This is the
-//! moving wall. The SPH domain is a piston tank whose piston rests at x_c; the
+//! DESIGN section 6 asks for an inflow/outflow buffer and allows a moving wall;
+//! both are here (`coupling.boundary`).
+//!
+//! **The buffer** (`"buffer"`). The SPH lattice continues left of x_c into a
+//! buffer a kernel support and three spacings wide. Its particles take the BEM's
+//! velocity and, by the SPH's state equation, the BEM's pressure at their place at
+//! every stage of every step, and move with the BEM's flow
+//! ([`sph::Solver::step_with`]); a particle that crosses x_c is fluid from then on
+//! (with the velocity and density it had), and a fluid particle that crosses back
+//! is a buffer particle. The BEM's inflow through the buffer's left edge is
+//! accumulated in bands of height dx and made into particles, each time a band
+//! holds a particle's volume; particles whose centre leaves by the left edge are
+//! removed (`feed_buffer`, `update_buffer`). Because the particles move with the
+//! BEM's (divergence-free) flow, the buffer carries the BEM's velocity profile and
+//! its free surface to x_c, and the water it hands over is the BEM's to the
+//! particles' resolution: the mass through x_c is rho0 int Q(x_c) dt, and the SPH
+//! domain's change is the mass right of x_c. If the BEM stops (an overturning in
+//! its sponge), the buffer's flow (the BEM's last level) is brought to rest over a
+//! quarter period, and a wall at rest then closes the SPH domain.
+//!
+//! **The moving wall** (`"wall"`, the default of the earlier cases). The SPH
+//! domain is a piston tank whose piston rests at x_c; the
 //! piston moves with the BEM's depth-averaged velocity at its own position,
 //! dX/dt = Q(x_c + X, t) / (H + eta(x_c + X, t)), so that it is a vertical line
 //! that no water crosses in the BEM's flow (to the BEM's accuracy), and the SPH
 //! domain to its right holds exactly the water that the BEM has to the right of
 //! that line: the mass through the coupling boundary x_c is rho0 int Q(x_c) dt,
-//! and the SPH's particles never have to be created or removed. Why not the
-//! buffer: creating and deleting particles as the elevation rises and falls
-//! needs a particle lattice that keeps up with the surface, ghost-free
-//! neighbourhoods at the open edge and a pressure condition there, each a source
-//! of noise to be tuned; the wall reuses the piston ghosts (free slip, Neumann
-//! pressure with the wall's acceleration) that the wave-maker tests already
-//! validate, and mass is conserved by construction. What the wall cannot do is
-//! carry the BEM's vertical velocity profile: a depth-averaged piston makes the
-//! right flux but the wrong profile (evanescent modes near the wall), which the
-//! relaxation zone then corrects.
+//! and the SPH's particles never have to be created or removed. It reuses the
+//! piston ghosts (free slip, Neumann pressure with the wall's acceleration) that
+//! the wave-maker tests validate, and mass is conserved by construction. What the
+//! wall cannot do is carry the BEM's vertical velocity profile: a depth-averaged
+//! piston makes the right flux but the wrong profile (evanescent modes near the
+//! wall), which the relaxation zone then corrects. Under the packet's steep
+//! crests at H/dx = 50 the surface particle at the wall fails the density guard
+//! (reports/packet/NOTE.md): the reason the buffer was built.
 //!
 //! In the overlap [x_c, x_c + L_o] the SPH velocities are relaxed after every SPH
 //! step toward the BEM's, u <- w u_BEM + (1 - w) u, with the weight of Jacobsen
@@ -35,12 +53,13 @@
 //! velocity at t_n+1 at the wall's predicted position.
 
 use rayon::prelude::*;
-use tank::case::{Case, CouplingSpec, PistonSpec, WavemakerSpec};
+use tank::case::{Case, CouplingBoundary, CouplingSpec, PistonSpec, WavemakerSpec};
 use tank::math::{Real, Vec2};
 
 use bem::stepping::Flow;
-use sph::ghosts::{BodyMotion, PistonTrack};
+use sph::ghosts::{BodyMotion, MovingCorner, PistonTrack};
 use sph::probes::ProbeField;
+use sph::solver::{Paddle, Prescribed};
 
 use crate::overlap::{relaxation_weight, Slice, TimeWindow};
 use crate::CouplingError;
@@ -65,7 +84,7 @@ pub struct Coupled {
     pub bem_time: Real,
     /// Wall time spent in the SPH (s).
     pub sph_time: Real,
-    /// Where and when (m, s) the BEM overturned in its sponge beyond the overlap, if it
+    /// Where and when (m, s) the BEM overturned beyond the overlap (in its sponge, or before it), if it
     /// did: from then on the SPH goes on alone (see [`Coupled::step`]).
     pub bem_stopped: Option<(Real, Real)>,
     stop_at: Real,
@@ -83,14 +102,99 @@ pub struct Coupled {
     pub taper_len: Real,
     /// Time (s) over which the wall is brought to rest if the BEM stops (see [`Coupled::step`]).
     pub stop_time: Real,
+    /// The inflow/outflow buffer (`coupling.boundary = "buffer"`), while it runs.
+    pub buffer: Option<Buffer>,
+    /// What the buffer did, also after it was closed by a wall when the BEM stopped.
+    pub buffer_log: BufferLog,
+    /// Inflow (m^2) accumulated by each band of the buffer's left edge (see `feed_buffer`).
+    inflow: Vec<Real>,
+    /// Particles made at the buffer's left edge, not yet in the SPH (local x).
+    pending: Vec<Vec2>,
+    /// After the BEM stopped, with the buffer: (when, over how long) its flow is
+    /// brought to rest.
+    ramp: Option<(Real, Real)>,
     flow: Flow,
     prev_nodes: Vec<Vec2>,
     prev_t: Real,
     columns: Vec<Real>,
-    paddle_body: u16,
+    paddle_body: Option<u16>,
+    /// The SPH's mass at which the domain's mass change is zero, once the buffer was
+    /// closed (see [`Coupled::mass_change`]).
+    closed_base: Option<Real>,
     depth: Real,
     g: Real,
     rho0: Real,
+}
+
+/// The inflow/outflow buffer left of x_c (local x in [-width, 0)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Buffer {
+    /// Width (m): a kernel support and three spacings, so that the fluid's particles
+    /// never see past its left edge between two of its updates.
+    pub width: Real,
+    /// Mass (kg/m) of the particles right of x_c at t = 0.
+    pub domain_mass0: Real,
+}
+
+/// Counts of the buffer's work.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BufferLog {
+    /// Particles created.
+    pub created: u64,
+    /// Particles removed (past the buffer's left edge, or above the BEM's surface).
+    pub removed: u64,
+    /// Of those, removed above the BEM's surface.
+    pub removed_above: u64,
+    /// When (s) the buffer was closed by a wall (the BEM stopped).
+    pub closed_at: Option<Real>,
+}
+
+/// The BEM's flow on the buffer's particles: velocity, and density from the BEM's
+/// pressure by the SPH's state equation. After the BEM stopped (`ramp` = (t_s, d)),
+/// its last level, the velocity and the pressure's departure from hydrostatic
+/// scaled by 1 - (t - t_s)/d down to 0: the buffer is brought to rest.
+struct BufferFlow<'a> {
+    window: &'a TimeWindow,
+    x_c: Real,
+    rho0: Real,
+    c0: Real,
+    g: Real,
+    ramp: Option<(Real, Real)>,
+}
+
+impl BufferFlow<'_> {
+    /// The ramp's factor at t (1 before the BEM stopped).
+    fn scale(&self, t: Real) -> Real {
+        self.ramp
+            .map_or(1.0, |(ts, d)| (1.0 - (t - ts) / d).clamp(0.0, 1.0))
+    }
+
+    /// Velocity (m/s) at global p.
+    fn velocity(&self, t: Real, p: Vec2) -> Vec2 {
+        match self.ramp {
+            None => self.window.velocity_at(p, t),
+            Some(_) => self.scale(t) * self.window.b.velocity_at(p),
+        }
+    }
+}
+
+impl Prescribed for BufferFlow<'_> {
+    fn below(&self) -> Real {
+        0.0
+    }
+    fn at(&self, t: Real, r: Vec2) -> (Vec2, Real) {
+        let p = Vec2::new(self.x_c + r.x, r.y);
+        let u = self.velocity(t, p);
+        let q = match self.ramp {
+            None => self.window.pressure_at(p, t),
+            Some(_) => {
+                let b = &self.window.b;
+                let hydro = self.g * (b.eta_at(p.x) - p.y);
+                hydro + self.scale(t) * (b.pressure_at(p) - hydro)
+            }
+        };
+        (u, self.rho0 * (1.0 + q / (self.c0 * self.c0)))
+    }
 }
 
 /// The case the BEM runs: the tank cut at x_c + L_o + beach, ending in the beach.
@@ -109,17 +213,21 @@ pub fn bem_case(case: &Case, c: &CouplingSpec) -> Case {
 
 /// The case the SPH runs, in local coordinates x - x_c: a piston tank of length
 /// L - x_c whose piston law is replaced by the coupling's (the piston spec here
-/// only sizes the ghosts under the wall's travel).
+/// only sizes the ghosts under the wall's travel); with the buffer, a tank without
+/// a wave maker (its left end is opened by [`sph::Solver::from_case_open`]).
 pub fn sph_case(case: &Case, c: &CouplingSpec) -> Case {
     let mut s = case.clone();
     let h = case.depth();
     s.tank.length = case.tank.length - c.x_c;
-    s.wavemaker = Some(WavemakerSpec::Piston(PistonSpec {
-        stroke: 2.0 * c.max_travel(h),
-        wavelength: Some(h),
-        period: None,
-        ramp: 0.0,
-    }));
+    s.wavemaker = match c.boundary {
+        CouplingBoundary::Wall => Some(WavemakerSpec::Piston(PistonSpec {
+            stroke: 2.0 * c.max_travel(h),
+            wavelength: Some(h),
+            period: None,
+            ramp: 0.0,
+        })),
+        CouplingBoundary::Buffer => None,
+    };
     s.initial = None;
     s.output.probes.retain(|p| p.x > c.x_c);
     for p in &mut s.output.probes {
@@ -163,20 +271,46 @@ impl Coupled {
                 spec.x_c
             )));
         }
-        let mut sph = sph::Solver::from_case(&scase)?;
-        let paddle_body = sph
-            .paddle
-            .map(|p| p.body)
-            .ok_or_else(|| CouplingError::Case("the SPH tank was built without its wall".into()))?;
-        // The moving wall is driven by the BEM, not by a smooth law, and the particles
-        // next to it are left free (see `relax`): under the steep crests of the packet a
-        // surface particle, faster than the depth-averaged wall, can overtake it when it
-        // retreats. Such particles are put back in front of the face after each step
-        // (`keep_in_front`, counted in `pushed_back`); the guard then only catches what
-        // the push cannot explain.
-        sph.guards.behind_paddle = 0.5 * dx;
+        let mut sph;
+        let mut buffer = None;
+        let mut paddle_body = None;
         let track = PistonTrack::default();
-        sph.eval.ghosts.bodies[paddle_body as usize].motion = BodyMotion::Track(track);
+        match spec.boundary {
+            CouplingBoundary::Wall => {
+                sph = sph::Solver::from_case(&scase)?;
+                let body = sph.paddle.map(|p| p.body).ok_or_else(|| {
+                    CouplingError::Case("the SPH tank was built without its wall".into())
+                })?;
+                // The moving wall is driven by the BEM, not by a smooth law, and the
+                // particles next to it are left free (see `relax`): under the steep
+                // crests of the packet a surface particle, faster than the
+                // depth-averaged wall, can overtake it when it retreats. Such particles
+                // are put back in front of the face after each step (`keep_in_front`,
+                // counted in `pushed_back`); the guard then only catches what the push
+                // cannot explain.
+                sph.guards.behind_paddle = 0.5 * dx;
+                sph.eval.ghosts.bodies[body as usize].motion = BodyMotion::Track(track);
+                paddle_body = Some(body);
+            }
+            CouplingBoundary::Buffer => {
+                let support = {
+                    let sp = scase.sph.as_ref().expect("checked above");
+                    sph::kernel::Kernel::new(sp.kernel, sp.h_over_dx * dx).support
+                };
+                let width = (support / dx - 1e-9).ceil() * dx + 3.0 * dx;
+                if width >= spec.x_c {
+                    return Err(CouplingError::Case(format!(
+                        "the buffer ({width} m wide) does not fit left of coupling.x_c = {} m",
+                        spec.x_c
+                    )));
+                }
+                sph = sph::Solver::from_case_open(&scase, width)?;
+                buffer = Some(Buffer {
+                    width,
+                    domain_mass0: sph.mass_right_of(0.0, sph.eval.kernel.support),
+                });
+            }
+        }
         let bcase = bem_case(case, &spec);
         let bem = bem::Simulation::new(&bcase, bem_resolution)?;
         if bem.dt < sph.dt {
@@ -186,7 +320,8 @@ impl Coupled {
             )));
         }
         let sdx = spec.sample_dx(h);
-        let x0 = spec.x_c - spec.max_travel(h) - 2.0 * sdx;
+        let reach = buffer.map_or(spec.max_travel(h), |b| b.width);
+        let x0 = spec.x_c - reach - 2.0 * sdx;
         let x1 = spec.x_c + spec.overlap + sdx;
         let ncol = ((x1 - x0) / sdx).ceil() as usize + 1;
         let columns: Vec<Real> = (0..ncol).map(|i| x0 + i as Real * sdx).collect();
@@ -235,9 +370,15 @@ impl Coupled {
             stop_time,
             mass_while_asleep: 0.0,
             eta_while_asleep: 0.0,
+            buffer,
+            buffer_log: BufferLog::default(),
+            inflow: vec![],
+            pending: vec![],
+            ramp: None,
             flow,
             columns,
             paddle_body,
+            closed_base: None,
             depth: h,
             g,
             rho0,
@@ -254,11 +395,10 @@ impl Coupled {
         let levels = self.spec.sample_levels;
         let eta: Vec<Real> = self.columns.iter().map(|&x| self.bem.eta_at(x)).collect();
         let pts = Slice::points(&self.columns, &eta, levels, self.depth);
-        let u = bem::interior::evaluate(&self.flow, self.g, &pts)
-            .into_iter()
-            .map(|v| v.velocity)
-            .collect();
-        Slice::new(self.bem.t, self.columns.clone(), eta, levels, self.depth, u)
+        let v = bem::interior::evaluate(&self.flow, self.g, &pts);
+        let u = v.iter().map(|v| v.velocity).collect();
+        let p = v.iter().map(|v| v.pressure).collect();
+        Slice::new(self.bem.t, self.columns.clone(), eta, levels, self.depth, u).with_pressure(p)
     }
 
     /// Takes one BEM step, samples the new level and sets the wall's law up to it.
@@ -295,20 +435,22 @@ impl Coupled {
                 return Ok(());
             }
         }
+        if self.buffer.is_some() {
+            self.bem_time += start.elapsed().as_secs_f64();
+            return Ok(());
+        }
         // The wall's law over [t_n, t_n+1]: continuous position and velocity, the
         // velocity reaching the BEM's depth average at the predicted position.
         let (t0, t1) = (self.window.a.t, self.window.b.t);
         let (x0, u0, _) = self.track.at(t0);
         let x_pred = x0 + u0 * (t1 - t0);
         let u1 = self.window.b.mean_u_at(self.spec.x_c + x_pred);
-        self.track = PistonTrack {
+        self.set_wall(PistonTrack {
             t0,
             x0,
             u0,
             a: (u1 - u0) / (t1 - t0),
-        };
-        self.sph.eval.ghosts.bodies[self.paddle_body as usize].motion =
-            BodyMotion::Track(self.track);
+        });
         let travel = self.spec.max_travel(self.depth);
         let (x1, _, _) = self.track.at(t1);
         if x1.abs() > travel {
@@ -332,7 +474,7 @@ impl Coupled {
     /// in a tank where the waves take most of the run to reach the breaking region,
     /// most of the SPH's steps would otherwise be spent on water at rest.
     ///
-    /// If the BEM overturns in its sponge (beyond x_c + L_o, where the coupling does
+    /// If the BEM overturns beyond x_c + L_o (in its sponge or before it, where the coupling does
     /// not use it), the BEM cannot go on, but the SPH can: the wall is brought to rest
     /// over a quarter of the characteristic wave's period (constant deceleration; at
     /// least one BEM step) and then held. (Until 2026-12-14 over one BEM step, 0.016 s
@@ -340,8 +482,14 @@ impl Coupled {
     /// of rho c0 u, about rho g H at the wall's 0.3 m/s, and a contact-line particle
     /// then failed the density guard in a run with a gentler sponge.) The relaxation is
     /// switched off, and the mass through the boundary is the wall's own flux. This is
-    /// a closed SPH tank from then on: waves the paddle sends later are missing. An
-    /// overturning inside [0, x_c + L_o] is an error.
+    /// a closed SPH tank from then on: waves the paddle sends later are missing. With
+    /// the buffer, its flow (the BEM's last level) is brought to rest over the same
+    /// quarter period, velocity and the pressure's departure from hydrostatic scaled
+    /// down linearly, the overlap still relaxed toward it and the mass through x_c its
+    /// flux; then a wall at rest at x_c replaces the buffer (a wall closing the buffer
+    /// at once, with the flow at full speed, made a particle at the wall fail the
+    /// density guard 0.1 sqrt(H/g) later on the packet at H/dx = 25). An overturning
+    /// inside [0, x_c + L_o] is an error.
     pub fn step(&mut self) -> Result<(), CouplingError> {
         let eps = 1e-9 * self.sph.dt;
         while self.bem_stopped.is_none() && self.sph.t + self.sph.dt > self.window.b.t + eps {
@@ -353,6 +501,12 @@ impl Coupled {
                     // An SPH still asleep stays asleep: no wave has reached it, and none
                     // will come through a wall at rest.
                     let t0 = self.sph.t;
+                    if self.buffer.is_some() && self.woke_at.is_some() {
+                        // The buffer's flow, the BEM's last level, is brought to rest
+                        // over the same time as the wall's; then a wall at rest
+                        // closes it (below).
+                        self.ramp = Some((t0, self.stop_time));
+                    }
                     let (x0, u0, _) = self.track.at(t0);
                     let dt = self.stop_time;
                     let x_rest = x0 + 0.5 * u0 * dt;
@@ -362,29 +516,30 @@ impl Coupled {
                             "the coupling wall, brought to rest over {dt:.4} s after the BEM stopped, would travel {x_rest:.4} m from x_c, beyond coupling.max_travel = {travel} m"
                         )));
                     }
-                    self.track = PistonTrack {
+                    self.set_wall(PistonTrack {
                         t0,
                         x0,
                         u0,
                         a: -u0 / dt,
-                    };
+                    });
                     self.stop_at = t0 + dt;
-                    self.sph.eval.ghosts.bodies[self.paddle_body as usize].motion =
-                        BodyMotion::Track(self.track);
                 }
                 r => r?,
             }
         }
         if self.bem_stopped.is_some() && self.sph.t >= self.stop_at - eps && self.track.a != 0.0 {
             let (x0, _, _) = self.track.at(self.stop_at);
-            self.track = PistonTrack {
+            self.set_wall(PistonTrack {
                 t0: self.stop_at,
                 x0,
                 u0: 0.0,
                 a: 0.0,
-            };
-            self.sph.eval.ghosts.bodies[self.paddle_body as usize].motion =
-                BodyMotion::Track(self.track);
+            });
+        }
+        if let (Some(_), Some((ts, d))) = (self.buffer, self.ramp) {
+            if self.sph.t >= ts + d - eps {
+                self.close_buffer(self.sph.t, 0.0);
+            }
         }
         let start = std::time::Instant::now();
         let t0 = self.sph.t;
@@ -397,12 +552,39 @@ impl Coupled {
             return Ok(());
         }
         let (xw0, _, _) = self.track.at(t0);
-        self.sph.step();
+        if let Some(b) = self.buffer {
+            if self.sph.at_rebuild() {
+                // With the reordering the next step does anyway: the neighbour lists
+                // are rebuilt then, whatever the buffer changes.
+                self.update_buffer(b);
+            }
+            let flow = BufferFlow {
+                window: &self.window,
+                x_c: self.spec.x_c,
+                rho0: self.rho0,
+                c0: self.sph.eval.params.c0,
+                g: self.g,
+                ramp: self.ramp,
+            };
+            self.sph.step_with(Some(&flow));
+            self.feed_buffer(b, t0, self.sph.t);
+        } else {
+            self.sph.step();
+            self.keep_in_front();
+        }
         let t1 = self.sph.t;
-        self.keep_in_front();
         if self.bem_stopped.is_none() {
             self.relax();
             self.mass_in += self.mass_through_x_c(t0, t1);
+        } else if self.buffer.is_some() {
+            // The buffer and the overlap are brought to rest together: the relaxation
+            // goes on toward the ramped flow. The BEM's last flux (the window holds its
+            // last level from then on), scaled by the ramp: linear in t, so the
+            // trapezoid is exact.
+            self.relax();
+            let flow = self.buffer_flow();
+            let s = 0.5 * (flow.scale(t0) + flow.scale(t1));
+            self.mass_in += s * self.mass_through_x_c(t0, t1);
         } else {
             // The wall's swept volume, at the SPH's elevation 3h from the wall.
             let (xw1, _, _) = self.track.at(t1);
@@ -414,6 +596,176 @@ impl Coupled {
         }
         self.sph_time += start.elapsed().as_secs_f64();
         Ok(())
+    }
+
+    /// Sets the wall's law (and its ghosts' motion, if there is a wall).
+    fn set_wall(&mut self, track: PistonTrack) {
+        self.track = track;
+        if let Some(b) = self.paddle_body {
+            self.sph.eval.ghosts.bodies[b as usize].motion = BodyMotion::Track(track);
+        }
+    }
+
+    /// Brings the particles made at the buffer's left edge since the last update into
+    /// the SPH, and removes those that left the buffer: by its left edge (centre
+    /// left of it: the water they stand for has gone back into the BEM's domain) or
+    /// more than dx above the BEM's surface (they follow the BEM's flow, so this
+    /// only catches a fluid particle that crossed back above the BEM's surface, or
+    /// a drift of the interpolated flow; counted in `removed`). Between updates the
+    /// fluid never sees the buffer's left edge: it is a kernel support and three
+    /// spacings from x_c.
+    fn update_buffer(&mut self, b: Buffer) {
+        let (dx, t, xc) = (self.sph.dx, self.sph.t, self.spec.x_c);
+        let win = &self.window;
+        let mut above = 0;
+        let keep: Vec<bool> = self
+            .sph
+            .state
+            .r
+            .iter()
+            .map(|r| {
+                if r.x >= 0.0 {
+                    return true;
+                }
+                if r.x >= -b.width && r.y - win.eta_at(xc + r.x, t) > dx {
+                    above += 1;
+                    return false;
+                }
+                r.x >= -b.width
+            })
+            .collect();
+        let removed = keep.iter().filter(|k| !**k).count();
+        if removed > 0 {
+            self.sph.retain(&keep);
+            self.buffer_log.removed += removed as u64;
+            self.buffer_log.removed_above += above;
+        }
+        let new: Vec<Vec2> = std::mem::take(&mut self.pending)
+            .into_iter()
+            .filter(|p| p.x >= -b.width)
+            .collect();
+        if !new.is_empty() {
+            let flow = self.buffer_flow();
+            let (u, rho): (Vec<Vec2>, Vec<Real>) = new.iter().map(|&p| flow.at(t, p)).unzip();
+            self.sph.add_particles(&new, &u, &rho);
+            self.buffer_log.created += new.len() as u64;
+        }
+    }
+
+    fn buffer_flow(&self) -> BufferFlow<'_> {
+        BufferFlow {
+            window: &self.window,
+            x_c: self.spec.x_c,
+            rho0: self.rho0,
+            c0: self.sph.eval.params.c0,
+            g: self.g,
+            ramp: self.ramp,
+        }
+    }
+
+    /// The water the BEM brings in through the buffer's left edge x_l = x_c - width
+    /// over [t0, t1], made into particles. The edge is cut into bands of height dx from
+    /// the bottom; each band accumulates its inflow (the BEM's flux through the wet
+    /// part of the band, trapezoid in time, times rho0/rho so that it is counted at the
+    /// SPH's density there) and, each time it holds dx^2, a particle of mass rho dx^2
+    /// is made at the band's centre (in its wet part if the surface is below it), its
+    /// cell's left side at x_l plus what has come in since. Outflow is not counted:
+    /// the water that leaves carries its particles out (see `update_buffer`), and a
+    /// band's unfinished particle is what leaves first. The particles are kept in
+    /// `pending`, moved with the BEM's flow (midpoint rule), until the next update.
+    fn feed_buffer(&mut self, b: Buffer, t0: Real, t1: Real) {
+        let (dx, h, xc, rho0) = (self.sph.dx, self.depth, self.spec.x_c, self.rho0);
+        let dt = t1 - t0;
+        let flow = BufferFlow {
+            window: &self.window,
+            x_c: xc,
+            rho0,
+            c0: self.sph.eval.params.c0,
+            g: self.g,
+            ramp: self.ramp,
+        };
+        let g = |q: Vec2| Vec2::new(xc + q.x, q.y);
+        for p in &mut self.pending {
+            let u1 = flow.velocity(t0, g(*p));
+            let mid = *p + 0.5 * dt * u1;
+            *p += dt * flow.velocity(t0 + 0.5 * dt, g(mid));
+        }
+        let xl = -b.width;
+        let xg = xc + xl;
+        let eta = |t: Real| match self.ramp {
+            None => self.window.eta_at(xg, t),
+            Some(_) => self.window.b.eta_at(xg),
+        };
+        let (e0, e1) = (eta(t0), eta(t1));
+        let bands = ((h + e0.max(e1)) / dx).ceil().max(0.0) as usize;
+        self.inflow.resize(bands, 0.0);
+        for (k, v) in self.inflow.iter_mut().enumerate() {
+            let lo = -h + k as Real * dx;
+            let q = |t: Real, eta: Real| {
+                let top = (lo + dx).min(eta);
+                if top <= lo {
+                    return 0.0;
+                }
+                flow.velocity(t, Vec2::new(xg, 0.5 * (lo + top))).x * (top - lo)
+            };
+            let yc = lo + 0.5 * dx;
+            let y = if yc < e1 { yc } else { 0.5 * (lo + e1) };
+            let (_, rho) = flow.at(t1, Vec2::new(xl, y));
+            *v = (*v + 0.5 * (q(t0, e0) + q(t1, e1)) * dt * rho0 / rho).max(0.0);
+            while *v >= dx * dx {
+                *v -= dx * dx;
+                self.pending.push(Vec2::new(xl + *v / dx + 0.5 * dx, y));
+            }
+        }
+    }
+
+    /// Closes the buffer by a wall at x_c moving at u0 (m/s) from t0 (s), when the BEM
+    /// stops: the buffer's particles are removed, and the SPH domain goes on as a
+    /// piston tank (the wall is then brought to rest by [`Coupled::step`]).
+    fn close_buffer(&mut self, t0: Real, u0: Real) {
+        let Some(b) = self.buffer.take() else {
+            return;
+        };
+        let (dx, h) = (self.sph.dx, self.depth);
+        let layers = (self.sph.eval.kernel.support / dx).ceil() as usize;
+        let top = ((h + self.sph.freeboard) / dx).round() * dx - h;
+        let track = PistonTrack {
+            t0,
+            x0: 0.0,
+            u0,
+            a: 0.0,
+        };
+        let g = &mut self.sph.eval.ghosts;
+        let ground = g
+            .bodies
+            .iter()
+            .position(|b| b.name == "bottom")
+            .expect("the open tank has a bottom") as u16;
+        let body = g.add_body("coupling wall", BodyMotion::Track(track));
+        let corner = Vec2::new(0.0, -h);
+        g.add_wall(
+            body,
+            corner,
+            Vec2::new(0.0, top),
+            Vec2::new(-1.0, 0.0),
+            dx,
+            layers,
+        );
+        g.moving_corner = Some(MovingCorner {
+            ground,
+            paddle: body,
+            rest_corner: corner,
+        });
+        self.sph.paddle = Some(Paddle { body, hinge_y: -h });
+        self.sph.guards.behind_paddle = 0.5 * dx;
+        self.paddle_body = Some(body);
+        self.track = track;
+        let change = self.domain_mass() - b.domain_mass0;
+        let keep: Vec<bool> = self.sph.state.r.iter().map(|r| r.x >= 0.0).collect();
+        self.buffer_log.removed += keep.iter().filter(|k| !**k).count() as u64;
+        self.sph.retain(&keep);
+        self.closed_base = Some(self.sph.mass() - change);
+        self.buffer_log.closed_at = Some(t0);
     }
 
     /// The mass (kg/m) the BEM's flux carries through x_c over [t0, t1], rho0 int Q dt:
@@ -454,7 +806,18 @@ impl Coupled {
         let (xc, lo, t) = (self.spec.x_c, self.spec.overlap, self.sph.t);
         let xw = self.wall_x();
         let taper_len = self.taper_len;
-        let win = &self.window;
+        // Without a wall (the buffer) nothing is tapered, and the buffer's own
+        // particles are prescribed.
+        let open = self.buffer.is_some();
+        // The BEM's flow (brought to rest with the buffer's once the BEM stopped).
+        let flow = BufferFlow {
+            window: &self.window,
+            x_c: xc,
+            rho0: self.rho0,
+            c0: self.sph.eval.params.c0,
+            g: self.g,
+            ramp: self.ramp,
+        };
         self.sph
             .state
             .u
@@ -462,14 +825,24 @@ impl Coupled {
             .zip(&self.sph.state.r)
             .for_each(|(u, r)| {
                 let x = xc + r.x;
-                if x < xc + lo {
-                    let d = ((x - xw) / taper_len).clamp(0.0, 1.0);
+                if x < xc + lo && !(open && x < xc) {
+                    let d = if open {
+                        1.0
+                    } else {
+                        ((x - xw) / taper_len).clamp(0.0, 1.0)
+                    };
                     let taper = 0.5 * (1.0 - (std::f64::consts::PI * d).cos());
                     let w = taper * relaxation_weight((x - xc) / lo);
-                    let ub = win.velocity_at(Vec2::new(x, r.y), t);
+                    let ub = flow.velocity(t, Vec2::new(x, r.y));
                     *u = w * ub + (1.0 - w) * *u;
                 }
             });
+    }
+
+    /// With the buffer: the mass (kg/m) right of x_c, each particle's mass spread over
+    /// a kernel support centred on it (see [`sph::Solver::mass_right_of`]).
+    pub fn domain_mass(&self) -> Real {
+        self.sph.mass_right_of(0.0, self.sph.eval.kernel.support)
     }
 
     /// Current time of the SPH (s), the coupled run's time.
@@ -549,7 +922,15 @@ impl Coupled {
     /// mirrored across the wall). (Until 2026-12-14 the X < 0 strip took the SPH's
     /// elevation 3h right of the wall: on the CI wave, lambda = 2 H, that point is 36
     /// degrees of phase away and the balance was off by 2.9% of the inflow.)
+    ///
+    /// With the buffer: the mass of the particles right of x_c less its value at t = 0
+    /// (`mass0` is not used); once the buffer was closed by a wall, as above from the
+    /// SPH's mass then (see [`Coupled::step`]).
     pub fn mass_change(&self, field: &ProbeField<'_>, mass0: Real) -> Real {
+        if let Some(b) = self.buffer {
+            return self.domain_mass() - b.domain_mass0;
+        }
+        let mass0 = self.closed_base.unwrap_or(mass0);
         let x = self.track.at(self.sph.t).0;
         let eta = if x > 0.0 {
             self.window.eta_at(self.spec.x_c + 0.5 * x, self.sph.t)

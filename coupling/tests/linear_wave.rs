@@ -36,7 +36,17 @@ interval = 0.05
 
 #[test]
 fn overlap_follows_the_bem_mass_balances_and_the_reflection_passes() {
-    let case = Case::parse(CASE, "coupled_linear.toml", &[]).expect("parses");
+    follows_balances_and_passes(&[]);
+}
+
+#[test]
+fn buffer_follows_the_bem_balances_and_the_reflection_passes() {
+    follows_balances_and_passes(&["coupling.boundary=\"buffer\""]);
+}
+
+fn follows_balances_and_passes(set: &[&str]) {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let case = Case::parse(CASE, "coupled_linear.toml", &set).expect("parses");
     case.validate("coupled_linear.toml").expect("valid");
     let mut c = Coupled::new(&case, None, None).expect("builds");
     let (h, a) = (1.0, 0.05);
@@ -114,6 +124,12 @@ fn overlap_follows_the_bem_mass_balances_and_the_reflection_passes() {
     // the depth-averaged wall alone makes, by Biesel's piston function, a wave of
     // T(kH) 2A/(kH) = 0.62 A at kH = pi, an elevation error of about 0.38 A; a wall
     // that does not follow the BEM's flux breaks the mass balance at order 1.
+    // The buffer (`coupling.boundary = "buffer"`) is held to the same bounds; measured:
+    // elevation 0.144 A, velocity rms 0.010 A omega, mass balance 0.021 (the SPH domain's
+    // mass taken with each particle spread over a kernel support: spread over its own
+    // cell, 0.062, the error of a fraction of a particle's mass per row across x_c; a
+    // buffer sliding its particles along their rows instead of moving them with the
+    // BEM's flow, 0.24).
     assert!(max_eta_err < 0.25 * a, "elevation error {max_eta_err}");
     assert!(vel_rms < 0.1 * u_scale, "velocity rms error {vel_rms}");
     assert!(

@@ -444,6 +444,19 @@ pub struct Solver {
     pub work: Real,
     /// The paddle's power at the start of the last step (m^4/s^3 per unit density).
     pub last_power: Option<Real>,
+    /// An open left end (see [`Solver::from_case_open`]): the left edge (m, x < 0) of
+    /// the inflow/outflow buffer; `None` for a tank closed by a wall or a paddle.
+    pub open_left: Option<Real>,
+}
+
+/// The flow prescribed on the particles of an open boundary's buffer (see
+/// [`Solver::step_with`]): particles left of [`Prescribed::below`] take their
+/// velocity and density from it at every stage of a step, and move with it.
+pub trait Prescribed: Sync {
+    /// Particles with x below this (m) are prescribed.
+    fn below(&self) -> Real;
+    /// Velocity (m/s) and density (kg/m^3) at r and time t.
+    fn at(&self, t: Real, r: Vec2) -> (Vec2, Real);
 }
 
 /// The paddle's contact correction and what it did.
@@ -570,6 +583,7 @@ impl Solver {
             },
             work: 0.0,
             last_power: None,
+            open_left: None,
         };
         // Departure from DESIGN section 4 (m = rho0 dx^2 for all): with the hydrostatic
         // initial density, a common mass would give V = m/rho < dx^2 at depth and an
@@ -579,6 +593,104 @@ impl Solver {
         s.eval.mass = s.state.rho.iter().map(|&r| r * dx * dx).collect();
         s.potential_ref = s.potential_raw();
         Ok(s)
+    }
+
+    /// The scene of a case (its wave maker ignored) with the left end open: the
+    /// lattice continues into a buffer [-buffer, 0) of particles whose flow is given
+    /// from outside at every step ([`Solver::step_with`]), the bottom's ghosts run
+    /// under the buffer, and there is no left wall. The fluid domain is [0, L]; the
+    /// caller creates and removes buffer particles as the given flow brings water in
+    /// and takes it out ([`Solver::add_particles`], [`Solver::retain`]).
+    /// `buffer` must be a whole number of spacings.
+    pub fn from_case_open(case: &Case, buffer: Real) -> Result<Self, SphError> {
+        let mut c = case.clone();
+        c.wavemaker = None;
+        let mut s = Self::from_case(&c)?;
+        let dx = s.dx;
+        let nb = (buffer / dx).round() as usize;
+        if nb == 0 || (nb as Real * dx - buffer).abs() > 1e-9 * buffer {
+            return Err(SphError::Unsupported {
+                field: "buffer".into(),
+                reason: format!("the open boundary's buffer {buffer} m is not a whole number (at least 1) of spacings dx = {dx} m"),
+            });
+        }
+        let (h, g) = (s.depth, -s.eval.params.gravity.y);
+        let ny = (h / dx).round() as usize;
+        let mut r = Vec::with_capacity(nb * ny);
+        for j in 0..ny {
+            for i in 0..nb {
+                r.push(Vec2::new(
+                    -(i as Real + 0.5) * dx,
+                    -h + (j as Real + 0.5) * dx,
+                ));
+            }
+        }
+        let rho: Vec<Real> = r
+            .iter()
+            .map(|p| s.eval.params.density(s.eval.params.rho0 * g * (-p.y)))
+            .collect();
+        let u = vec![Vec2::zeros(); r.len()];
+        s.add_particles(&r, &u, &rho);
+        let layers = (s.eval.kernel.support / dx).ceil() as usize;
+        let x_left = -((nb + layers) as Real) * dx;
+        s.eval.ghosts = open_tank_ghosts(x_left, s.length, h, s.freeboard, dx, layers);
+        s.open_left = Some(-(nb as Real) * dx);
+        s.potential_ref = s.potential_raw();
+        Ok(s)
+    }
+
+    /// Appends particles (positions, velocities, densities) of mass rho dx^2 each (the
+    /// lattice's rule: volume dx^2 at the density they are made with), with new ids.
+    pub fn add_particles(&mut self, r: &[Vec2], u: &[Vec2], rho: &[Real]) {
+        let next = self.id.iter().max().map_or(0, |m| m + 1);
+        let dx2 = self.dx * self.dx;
+        self.state.r.extend_from_slice(r);
+        self.state.u.extend_from_slice(u);
+        self.state.rho.extend_from_slice(rho);
+        self.id.extend((0..r.len() as u32).map(|k| next + k));
+        self.eval.mass.extend(rho.iter().map(|&d| d * dx2));
+        self.resized();
+    }
+
+    /// Keeps the particles i with keep[i] (in order) and removes the others.
+    pub fn retain(&mut self, keep: &[bool]) {
+        let n = self.particles();
+        assert_eq!(keep.len(), n, "one flag per particle");
+        let idx: Vec<usize> = (0..n).filter(|&i| keep[i]).collect();
+        let s = &self.state;
+        self.state = State {
+            r: idx.iter().map(|&i| s.r[i]).collect(),
+            u: idx.iter().map(|&i| s.u[i]).collect(),
+            rho: idx.iter().map(|&i| s.rho[i]).collect(),
+        };
+        self.id = idx.iter().map(|&i| self.id[i]).collect();
+        self.eval.mass = idx.iter().map(|&i| self.eval.mass[i]).collect();
+        self.resized();
+    }
+
+    /// After a change of the number of particles: the work buffers follow, the
+    /// neighbour lists are rebuilt at the next evaluation.
+    fn resized(&mut self) {
+        let n = self.particles();
+        self.y0.clone_from(&self.state);
+        self.ytmp.clone_from(&self.state);
+        self.acc.resize(n, Rates::default());
+        self.kbuf.resize(n, Rates::default());
+        self.eval.invalidate();
+    }
+
+    /// Mass (kg/m) right of the line x = x0, each particle's mass spread evenly over
+    /// [x - w/2, x + w/2] (w >= dx). Counting whole particles would step by a
+    /// particle's mass each time one crosses the line; spreading over its cell (w = dx)
+    /// leaves, on particles that are not on a lattice, an error of a fraction of a
+    /// particle's mass per row of particles across the line, which a wider w averages.
+    pub fn mass_right_of(&self, x0: Real, w: Real) -> Real {
+        self.state
+            .r
+            .iter()
+            .zip(&self.eval.mass)
+            .map(|(r, m)| m * ((r.x - x0) / w + 0.5).clamp(0.0, 1.0))
+            .sum()
     }
 
     /// Number of fluid particles.
@@ -604,50 +716,75 @@ impl Solver {
 
     /// One classical RK4 step of size dt.
     pub fn step(&mut self) {
+        self.step_with(None);
+    }
+
+    /// One classical RK4 step of size dt, with the particles of an open boundary's
+    /// buffer (x < `p.below()`) prescribed: at every stage their velocity and density
+    /// are set from `p` at the stage's time and place, and their rates are dr/dt = u,
+    /// du/dt = 0, drho/dt = 0 (they move with the given flow). They enter the sums of the fluid
+    /// particles as any neighbour does; a particle that leaves the buffer is fluid
+    /// from then on, with the velocity and density it had.
+    pub fn step_with(&mut self, p: Option<&dyn Prescribed>) {
         if self.steps % self.sort_every == 0 {
             self.sort_particles();
         }
         let (t, dt) = (self.t, self.dt);
+        if let Some(p) = p {
+            prescribe_state(&mut self.state, p, t);
+        }
         self.y0.clone_from(&self.state);
         // k1
-        let k = self.eval.rates(t, &self.y0);
-        self.acc.copy_from_slice(k);
+        self.eval.rates(t, &self.y0);
+        if let Some(p) = p {
+            prescribe_rates(&mut self.eval.rates, &self.y0, p.below());
+        }
+        self.acc.copy_from_slice(&self.eval.rates);
         self.ytmp.set_axpy(&self.y0, 0.5 * dt, &self.acc);
-        if let Some(p) = self.paddle {
-            let power = self.eval.paddle_power(self.y0.len(), p.body);
+        if let Some(p) = p {
+            prescribe_state(&mut self.ytmp, p, t + 0.5 * dt);
+        }
+        if let Some(pd) = self.paddle {
+            let power = self.eval.paddle_power(self.y0.len(), pd.body);
             if let Some(last) = self.last_power {
                 self.work += 0.5 * dt * (last + power);
             }
             self.last_power = Some(power);
         }
-        // k2
-        let k = self.eval.rates(t + 0.5 * dt, &self.ytmp);
-        self.acc
-            .par_iter_mut()
-            .zip(k)
-            .for_each(|(a, k)| accumulate(a, k, 2.0));
-        self.kbuf.copy_from_slice(k);
-        self.ytmp.set_axpy(&self.y0, 0.5 * dt, &self.kbuf);
-        // k3
-        let k = self.eval.rates(t + 0.5 * dt, &self.ytmp);
-        self.acc
-            .par_iter_mut()
-            .zip(k)
-            .for_each(|(a, k)| accumulate(a, k, 2.0));
-        self.kbuf.copy_from_slice(k);
-        self.ytmp.set_axpy(&self.y0, dt, &self.kbuf);
-        // k4
-        let k = self.eval.rates(t + dt, &self.ytmp);
-        self.acc
-            .par_iter_mut()
-            .zip(k)
-            .for_each(|(a, k)| accumulate(a, k, 1.0));
+        // k2 at t + dt/2 (then the state for k3, again at t + dt/2), k3 (then the
+        // state for k4 at t + dt), k4.
+        self.stage(t + 0.5 * dt, 2.0, Some(0.5 * dt), p);
+        self.stage(t + 0.5 * dt, 2.0, Some(dt), p);
+        self.stage(t + dt, 1.0, None, p);
         let acc = std::mem::take(&mut self.acc);
         self.state.set_axpy(&self.y0, dt / 6.0, &acc);
         self.acc = acc;
         self.t = t + dt;
+        if let Some(p) = p {
+            prescribe_state(&mut self.state, p, self.t);
+        }
         self.steps += 1;
         self.correct_paddle_contact();
+    }
+
+    /// One later stage of RK4: the rates at (ts, ytmp) added to the sum with weight w;
+    /// with `next = Some(c)`, ytmp becomes y0 + c k (prescribed at t + c).
+    fn stage(&mut self, ts: Real, w: Real, next: Option<Real>, p: Option<&dyn Prescribed>) {
+        self.eval.rates(ts, &self.ytmp);
+        if let Some(p) = p {
+            prescribe_rates(&mut self.eval.rates, &self.ytmp, p.below());
+        }
+        self.acc
+            .par_iter_mut()
+            .zip(&self.eval.rates)
+            .for_each(|(a, k)| accumulate(a, k, w));
+        if let Some(c) = next {
+            self.kbuf.copy_from_slice(&self.eval.rates);
+            self.ytmp.set_axpy(&self.y0, c, &self.kbuf);
+            if let Some(p) = p {
+                prescribe_state(&mut self.ytmp, p, self.t + c);
+            }
+        }
     }
 
     /// The contact correction of [`ContactCorrection`] at the paddle's position
@@ -762,6 +899,10 @@ impl Solver {
         let vmax = self.guards.speed_over_c0 * s.c0;
         let x_lo = if self.paddle.is_some() {
             Real::NEG_INFINITY
+        } else if let Some(x) = self.open_left {
+            // The buffer's particles are created and removed by the caller between
+            // steps: one may stray a few spacings past its left edge meanwhile.
+            x - self.eval.kernel.support - 4.0 * self.dx
         } else {
             -self.eval.kernel.support
         };
@@ -909,6 +1050,8 @@ impl Solver {
             y_max,
         };
         match self.paddle {
+            // An open end has water beyond it: no mirror.
+            None if self.open_left.is_some() => {}
             None => walls.push(left(lo, hi)),
             Some(p) => {
                 let m = self.eval.ghosts.motion[p.body as usize];
@@ -937,6 +1080,36 @@ pub fn depth_behind_paddle(p: &Paddle, m: &RigidMotion, r: Vec2) -> Real {
 }
 
 #[inline]
+/// Sets the velocity and density of the prescribed particles of y at time t.
+fn prescribe_state(y: &mut State, p: &dyn Prescribed, t: Real) {
+    let below = p.below();
+    y.u.par_iter_mut()
+        .zip(y.rho.par_iter_mut())
+        .zip(&y.r)
+        .for_each(|((u, rho), r)| {
+            if r.x < below {
+                (*u, *rho) = p.at(t, *r);
+            }
+        });
+}
+
+/// The rates of the prescribed particles of y: moving with their prescribed velocity.
+fn prescribe_rates(rates: &mut [Rates], y: &State, below: Real) {
+    rates
+        .par_iter_mut()
+        .zip(&y.r)
+        .zip(&y.u)
+        .for_each(|((k, r), u)| {
+            if r.x < below {
+                *k = Rates {
+                    dr: *u,
+                    du: Vec2::zeros(),
+                    drho: 0.0,
+                };
+            }
+        });
+}
+
 fn accumulate(a: &mut Rates, k: &Rates, c: Real) {
     a.dr += c * k.dr;
     a.du += c * k.du;
@@ -975,6 +1148,31 @@ pub fn closed_tank_ghosts(
     g.add_wall(
         bottom,
         Vec2::new(0.0, -depth),
+        Vec2::new(length, -depth),
+        Vec2::new(0.0, -1.0),
+        dx,
+        layers,
+    );
+    add_end_wall(&mut g, length, depth, top, dx, layers);
+    g
+}
+
+/// The ghosts of a tank open at the left: the bottom from `x_left` (under an
+/// inflow/outflow buffer) to the end wall at x = L, the end wall and its corner.
+pub fn open_tank_ghosts(
+    x_left: Real,
+    length: Real,
+    depth: Real,
+    freeboard: Real,
+    dx: Real,
+    layers: usize,
+) -> GhostLayer {
+    let mut g = GhostLayer::default();
+    let top = (((depth + freeboard) / dx).round()) * dx - depth;
+    let bottom = g.add_body("bottom", BodyMotion::Fixed);
+    g.add_wall(
+        bottom,
+        Vec2::new(x_left, -depth),
         Vec2::new(length, -depth),
         Vec2::new(0.0, -1.0),
         dx,

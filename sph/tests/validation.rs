@@ -320,3 +320,98 @@ fn pair_forces_conserve_linear_momentum() {
     // Mass: every particle keeps its mass, so the total is exact by construction;
     // the continuity equation's sum of m/rho drho is not a conservation law of eq. (5).
 }
+
+/// Hydrostatic rest, prescribed in an open end's buffer: u = 0 and the density of
+/// p = rho0 g (-y).
+struct AtRest {
+    rho0: Real,
+    c0: Real,
+}
+
+impl sph::solver::Prescribed for AtRest {
+    fn below(&self) -> Real {
+        0.0
+    }
+    fn at(&self, _t: Real, r: Vec2) -> (Vec2, Real) {
+        (
+            Vec2::zeros(),
+            self.rho0 + self.rho0 * G * (-r.y) / (self.c0 * self.c0),
+        )
+    }
+}
+
+/// The tank of `still_water_stays_still` at H/dx = 20, open at the left: its
+/// lattice continues into a buffer of 7 dx whose particles are held at hydrostatic
+/// rest ([`Solver::from_case_open`], [`Solver::step_with`]); no left wall, the
+/// bottom's ghosts run under the buffer. The open end must hold the water at rest
+/// as a wall does: the hydrostatic balance of the fluid next to the buffer is the
+/// same sum as in the interior. Measured over 5 sqrt(H/g), in [0, H/2]: largest
+/// speed 0.013 sqrt(gH) (the lattice's settling at the surface's corner), against
+/// 0.022 sqrt(gH) next to the wall of the same tank closed; bottom pressure 0.56%
+/// above hydrostatic. Bounds: no more than the closed tank's, the 0.02 sqrt(gH) of
+/// `still_water_stays_still`, and 1%.
+#[test]
+fn open_end_at_rest_holds_still_water() {
+    let c = case("[tank]\ndepth = 1.0\nlength = 2.0\n[sph]\nresolution = 20\nalpha = 0.02\n[output]\nt_end = 1.6\ninterval = 0.1\n");
+    let mut s = Solver::from_case_open(&c, 0.35).expect("scene");
+    let n0 = s.particles();
+    let at_rest = AtRest {
+        rho0: c.tank.density,
+        c0: s.eval.params.c0,
+    };
+    let ts = (1.0 / G).sqrt();
+    let mut vmax: Real = 0.0;
+    // The largest speed in [0, 0.5], next to the open end (the lattice's own
+    // settling at the free surface's corners is elsewhere: at the end wall's).
+    let near = |s: &Solver| {
+        s.state
+            .u
+            .iter()
+            .zip(&s.state.r)
+            .filter(|(_, r)| r.x >= 0.0 && r.x < 0.5)
+            .map(|(u, _)| u.norm())
+            .fold(0.0, Real::max)
+    };
+    let mut closed = Solver::from_case(&c).expect("closed tank");
+    let mut vmax_closed: Real = 0.0;
+    while closed.t < 5.0 * ts {
+        closed.step();
+        vmax_closed = vmax_closed.max(near(&closed));
+    }
+    while s.t < 5.0 * ts {
+        s.step_with(Some(&at_rest));
+        s.check().expect("stable");
+        vmax = vmax.max(near(&s));
+    }
+    assert_eq!(s.particles(), n0, "no particle made or lost");
+    let rho0 = c.tank.density;
+    let bottom: Vec<Real> = s
+        .state
+        .r
+        .iter()
+        .zip(&s.state.rho)
+        .filter(|(r, _)| r.y < -1.0 + s.dx && r.x > 0.0 && r.x < 0.5)
+        .map(|(_, &d)| s.eval.params.pressure(d))
+        .collect();
+    let p = bottom.iter().sum::<Real>() / bottom.len() as Real;
+    let hydro = rho0 * G * (1.0 - 0.5 * s.dx);
+    let err = (p - hydro).abs() / hydro;
+    eprintln!(
+        "open end at rest: largest speed in [0, H/2] {:.5} sqrt(gH) (closed tank, next to its wall: {:.5}), bottom row next to the buffer {p:.1} Pa vs {hydro:.1} Pa ({:.3}%)",
+        vmax / G.sqrt(),
+        vmax_closed / G.sqrt(),
+        100.0 * err
+    );
+    for r in &s.state.r {
+        assert!(
+            r.y > -1.0 && r.x > -0.35 && r.x < 2.0,
+            "particle in a wall at {r:?}"
+        );
+    }
+    assert!(
+        vmax <= vmax_closed,
+        "speed {vmax} above the closed tank's {vmax_closed}"
+    );
+    assert!(vmax < 0.02 * G.sqrt(), "speed {vmax}");
+    assert!(err < 0.01, "pressure next to the buffer off by {err}");
+}

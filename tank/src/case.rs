@@ -56,6 +56,11 @@ pub struct CouplingSpec {
     /// Length (m) of the BEM's absorbing beach beyond x_c + L_o (the BEM domain may
     /// end beyond the tank's end wall).
     pub beach_length: Real,
+    /// Length (m) of the BEM's domain, the beach its last `beach_length`; by default
+    /// x_c + L_o + beach_length (the beach right after the overlap). Longer, the BEM
+    /// carries the waves on beyond the overlap, as the BEM alone does, before its beach.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bem_length: Option<Real>,
     /// Peak damping rate of that beach over the characteristic wave's omega.
     #[serde(default = "default_beach_strength")]
     pub beach_strength: Real,
@@ -79,6 +84,22 @@ pub struct CouplingSpec {
     /// (see the coupling crate); by default two kernel supports.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_taper: Option<Real>,
+    /// How the SPH domain's left end takes the BEM's flow (DESIGN section 6).
+    #[serde(default)]
+    pub boundary: CouplingBoundary,
+}
+
+/// The SPH domain's left end in a coupled tank.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CouplingBoundary {
+    /// A piston wall following the BEM's depth-averaged flow through x_c (no particle
+    /// is created or removed; the wall cannot carry the BEM's velocity profile).
+    #[default]
+    Wall,
+    /// An inflow/outflow buffer left of x_c whose particles carry the BEM's velocity
+    /// and pressure, created and removed as the BEM's water comes in and goes out.
+    Buffer,
 }
 
 fn default_sample_levels() -> usize {
@@ -97,7 +118,8 @@ impl CouplingSpec {
     /// Length (m) of the coupled run's BEM domain: from the paddle to x_c + L_o, then
     /// its beach.
     pub fn bem_domain_length(&self) -> Real {
-        self.x_c + self.overlap + self.beach_length
+        self.bem_length
+            .unwrap_or(self.x_c + self.overlap + self.beach_length)
     }
 }
 
@@ -870,6 +892,19 @@ impl Case {
             finite_pos("coupling.x_c", c.x_c)?;
             finite_pos("coupling.overlap", c.overlap)?;
             finite_pos("coupling.beach_length", c.beach_length)?;
+            if let Some(l) = c.bem_length {
+                if !l.is_finite() || l - c.beach_length < c.x_c + c.overlap - 1e-9 {
+                    return Err(bad(
+                        "coupling.bem_length",
+                        l,
+                        &format!(
+                            "the BEM's beach ({} m) must start at or after the overlap's end x_c + overlap = {} m",
+                            c.beach_length,
+                            c.x_c + c.overlap
+                        ),
+                    ));
+                }
+            }
             if c.x_c + c.overlap >= t.length {
                 return Err(bad(
                     "coupling.overlap",
