@@ -28,11 +28,12 @@ pub struct RunOptions {
 /// Runs a case with a `[coupling]` table into `out_dir` (which exists):
 /// `probes.csv` (eta in m: the SPH's right of the wall, the BEM's left of it),
 /// `energy.csv` (t, kinetic, potential, total of the SPH domain per unit width and
-/// density in m^4/s^2, mass of the SPH particles in kg/m, then `mass_in` (kg/m),
+/// density in m^4/s^2, mass of the SPH particles in kg/m (with the buffer: of those
+/// right of x_c, [`Coupled::domain_mass`]), then `mass_in` (kg/m),
 /// the mass that crossed x_c by the BEM's flux, `mass_change` (kg/m), the SPH
 /// domain's mass change in [x_c, L] (see [`Coupled::mass_change`]), `area_change`
 /// (kg/m), the same from the SPH's measured free surface (a diagnostic), and
-/// `wall_x` (m), the moving wall),
+/// `wall_x` (m), the moving wall; x_c with the buffer until a wall closes it),
 /// `surface/<time>.csv` (BEM left of the wall, SPH right of it) and `summary.json`
 /// (solver "coupled"). An SPH instability or a BEM failure ends the run with
 /// status "stopped: ..." and returns Ok; a case that cannot be coupled is an error.
@@ -77,7 +78,7 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
             let mut row = vec![t];
             row.extend(case.output.probes.iter().map(|p| c.eta(&field, p.x)));
             probes.row(&row)?;
-            let (k, p) = (c.sph.kinetic_energy(), c.sph.potential_energy());
+            let (k, p) = c.energies();
             let dm = c.mass_change(&field, mass0);
             max_in = max_in.max(c.mass_in.abs());
             max_err = max_err.max((c.mass_in - dm).abs());
@@ -86,7 +87,11 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
                 k,
                 p,
                 k + p,
-                c.sph.mass(),
+                if c.buffer.is_some() {
+                    c.domain_mass()
+                } else {
+                    c.sph.mass()
+                },
                 c.mass_in,
                 dm,
                 c.area_change(&field),
@@ -135,6 +140,8 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         if status == "completed" {
             let then = if c.buffer_log.closed_at.is_some() {
                 "the buffer's flow was brought to rest and a wall at rest closed the SPH domain"
+            } else if c.buffer.is_some() {
+                "the SPH, still asleep, stayed at rest"
             } else {
                 "the SPH went on alone behind a wall brought to rest"
             };

@@ -121,6 +121,8 @@ pub struct Coupled {
     /// The SPH's mass at which the domain's mass change is zero, once the buffer was
     /// closed (see [`Coupled::mass_change`]).
     closed_base: Option<Real>,
+    /// Potential energy of the particles right of x_c at t = 0 (see [`Coupled::energies`]).
+    potential0: Real,
     depth: Real,
     g: Real,
     rho0: Real,
@@ -379,6 +381,7 @@ impl Coupled {
             columns,
             paddle_body,
             closed_base: None,
+            potential0: 0.0,
             depth: h,
             g,
             rho0,
@@ -386,6 +389,7 @@ impl Coupled {
         let s0 = c.sample();
         c.window.b = s0;
         c.area0 = c.area(&c.sph_field());
+        c.potential0 = c.sph.energies_right_of(0.0).1;
         c.advance_bem()?;
         Ok(c)
     }
@@ -616,6 +620,7 @@ impl Coupled {
     /// spacings from x_c.
     fn update_buffer(&mut self, b: Buffer) {
         let (dx, t, xc) = (self.sph.dx, self.sph.t, self.spec.x_c);
+        let support = self.sph.eval.kernel.support;
         let win = &self.window;
         let mut above = 0;
         let keep: Vec<bool> = self
@@ -627,7 +632,9 @@ impl Coupled {
                 if r.x >= 0.0 {
                     return true;
                 }
-                if r.x >= -b.width && r.y - win.eta_at(xc + r.x, t) > dx {
+                // Only where the domain's mass does not see it (beyond half a
+                // kernel support left of x_c, see `domain_mass`).
+                if r.x < -0.5 * support && r.x >= -b.width && r.y - win.eta_at(xc + r.x, t) > dx {
                     above += 1;
                     return false;
                 }
@@ -837,6 +844,17 @@ impl Coupled {
                     *u = w * ub + (1.0 - w) * *u;
                 }
             });
+    }
+
+    /// Kinetic and potential energy (m^4/s^2 per unit density) of the SPH's particles
+    /// right of x_c (with the buffer; all of them with the wall), the potential from
+    /// the still water the SPH held there at t = 0.
+    pub fn energies(&self) -> (Real, Real) {
+        if self.spec.boundary == CouplingBoundary::Wall {
+            return (self.sph.kinetic_energy(), self.sph.potential_energy());
+        }
+        let (k, p) = self.sph.energies_right_of(0.0);
+        (k, p - self.potential0)
     }
 
     /// With the buffer: the mass (kg/m) right of x_c, each particle's mass spread over

@@ -447,6 +447,8 @@ pub struct Solver {
     /// An open left end (see [`Solver::from_case_open`]): the left edge (m, x < 0) of
     /// the inflow/outflow buffer; `None` for a tank closed by a wall or a paddle.
     pub open_left: Option<Real>,
+    /// The id the next particle made gets (ids are never reused in a run).
+    next_id: u32,
 }
 
 /// The flow prescribed on the particles of an open boundary's buffer (see
@@ -584,6 +586,7 @@ impl Solver {
             work: 0.0,
             last_power: None,
             open_left: None,
+            next_id: n as u32,
         };
         // Departure from DESIGN section 4 (m = rho0 dx^2 for all): with the hydrostatic
         // initial density, a common mass would give V = m/rho < dx^2 at depth and an
@@ -642,7 +645,8 @@ impl Solver {
     /// Appends particles (positions, velocities, densities) of mass rho dx^2 each (the
     /// lattice's rule: volume dx^2 at the density they are made with), with new ids.
     pub fn add_particles(&mut self, r: &[Vec2], u: &[Vec2], rho: &[Real]) {
-        let next = self.id.iter().max().map_or(0, |m| m + 1);
+        let next = self.next_id.max(self.id.iter().max().map_or(0, |m| m + 1));
+        self.next_id = next + r.len() as u32;
         let dx2 = self.dx * self.dx;
         self.state.r.extend_from_slice(r);
         self.state.u.extend_from_slice(u);
@@ -691,6 +695,25 @@ impl Solver {
             .zip(&self.eval.mass)
             .map(|(r, m)| m * ((r.x - x0) / w + 0.5).clamp(0.0, 1.0))
             .sum()
+    }
+
+    /// Kinetic energy (as [`Solver::kinetic_energy`]) and potential energy g sum V0 y
+    /// (m^4/s^2, without a reference) of the particles with x >= x0.
+    pub fn energies_right_of(&self, x0: Real) -> (Real, Real) {
+        let rho0 = self.eval.params.rho0;
+        let g = -self.eval.params.gravity.y;
+        self.state
+            .r
+            .iter()
+            .zip(&self.state.u)
+            .zip(&self.eval.mass)
+            .filter(|((r, _), _)| r.x >= x0)
+            .fold((0.0, 0.0), |(k, p), ((r, u), m)| {
+                (
+                    k + 0.5 * m / rho0 * u.norm_squared(),
+                    p + g * m / rho0 * r.y,
+                )
+            })
     }
 
     /// Number of fluid particles.
@@ -753,9 +776,9 @@ impl Solver {
         }
         // k2 at t + dt/2 (then the state for k3, again at t + dt/2), k3 (then the
         // state for k4 at t + dt), k4.
-        self.stage(t + 0.5 * dt, 2.0, Some(0.5 * dt), p);
-        self.stage(t + 0.5 * dt, 2.0, Some(dt), p);
-        self.stage(t + dt, 1.0, None, p);
+        self.stage(t, 0.5 * dt, 2.0, Some(0.5 * dt), p);
+        self.stage(t, 0.5 * dt, 2.0, Some(dt), p);
+        self.stage(t, dt, 1.0, None, p);
         let acc = std::mem::take(&mut self.acc);
         self.state.set_axpy(&self.y0, dt / 6.0, &acc);
         self.acc = acc;
@@ -767,10 +790,18 @@ impl Solver {
         self.correct_paddle_contact();
     }
 
-    /// One later stage of RK4: the rates at (ts, ytmp) added to the sum with weight w;
-    /// with `next = Some(c)`, ytmp becomes y0 + c k (prescribed at t + c).
-    fn stage(&mut self, ts: Real, w: Real, next: Option<Real>, p: Option<&dyn Prescribed>) {
-        self.eval.rates(ts, &self.ytmp);
+    /// One later stage of RK4 of the step from t: the rates at (t + cs, ytmp) added to
+    /// the sum with weight w; with `next = Some(c)`, ytmp becomes y0 + c k (prescribed
+    /// at t + c).
+    fn stage(
+        &mut self,
+        t: Real,
+        cs: Real,
+        w: Real,
+        next: Option<Real>,
+        p: Option<&dyn Prescribed>,
+    ) {
+        self.eval.rates(t + cs, &self.ytmp);
         if let Some(p) = p {
             prescribe_rates(&mut self.eval.rates, &self.ytmp, p.below());
         }
@@ -782,7 +813,7 @@ impl Solver {
             self.kbuf.copy_from_slice(&self.eval.rates);
             self.ytmp.set_axpy(&self.y0, c, &self.kbuf);
             if let Some(p) = p {
-                prescribe_state(&mut self.ytmp, p, self.t + c);
+                prescribe_state(&mut self.ytmp, p, t + c);
             }
         }
     }
@@ -1079,7 +1110,6 @@ pub fn depth_behind_paddle(p: &Paddle, m: &RigidMotion, r: Vec2) -> Real {
     -unplace(m, r).x
 }
 
-#[inline]
 /// Sets the velocity and density of the prescribed particles of y at time t.
 fn prescribe_state(y: &mut State, p: &dyn Prescribed, t: Real) {
     let below = p.below();
@@ -1110,6 +1140,7 @@ fn prescribe_rates(rates: &mut [Rates], y: &State, below: Real) {
         });
 }
 
+#[inline]
 fn accumulate(a: &mut Rates, k: &Rates, c: Real) {
     a.dr += c * k.dr;
     a.du += c * k.du;

@@ -73,9 +73,10 @@ pub struct CouplingSpec {
     /// Largest travel (m) of the SPH's moving wall either side of x_c; by default H/2.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_travel: Option<Real>,
-    /// If set (m): the SPH domain sleeps, still water behind its wall at rest at x_c
-    /// and not stepped, until the BEM's surface on the sampled columns (from
-    /// x_c - max_travel to x_c + L_o) first departs from the still-water level by more
+    /// If set (m): the SPH domain sleeps, still water behind its wall (or buffer) at
+    /// rest at x_c and not stepped, until the BEM's surface on the sampled columns (from
+    /// x_c - max_travel, or the buffer's left edge, less two column spacings, to
+    /// x_c + L_o + one spacing) first departs from the still-water level by more
     /// than this. The BEM's flux through x_c before then is not given to the SPH (it
     /// is reported). Omitted: the SPH runs from t = 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
