@@ -123,6 +123,7 @@ pub struct Coupled {
     closed_base: Option<Real>,
     /// Potential energy of the particles right of x_c at t = 0 (see [`Coupled::energies`]).
     potential0: Real,
+    flow_constants: FlowConstants,
     depth: Real,
     g: Real,
     rho0: Real,
@@ -157,11 +158,21 @@ pub struct BufferLog {
 /// scaled by 1 - (t - t_s)/d down to 0: the buffer is brought to rest.
 struct BufferFlow<'a> {
     window: &'a TimeWindow,
-    x_c: Real,
-    rho0: Real,
-    c0: Real,
-    g: Real,
+    k: FlowConstants,
     ramp: Option<(Real, Real)>,
+}
+
+/// What [`BufferFlow`] needs besides the BEM's flow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct FlowConstants {
+    /// x_c (m).
+    x_c: Real,
+    /// rho0 (kg/m^3).
+    rho0: Real,
+    /// The SPH's sound speed (m/s).
+    c0: Real,
+    /// Gravity (m/s^2).
+    g: Real,
 }
 
 impl BufferFlow<'_> {
@@ -185,17 +196,18 @@ impl Prescribed for BufferFlow<'_> {
         0.0
     }
     fn at(&self, t: Real, r: Vec2) -> (Vec2, Real) {
-        let p = Vec2::new(self.x_c + r.x, r.y);
+        let k = self.k;
+        let p = Vec2::new(k.x_c + r.x, r.y);
         let u = self.velocity(t, p);
         let q = match self.ramp {
             None => self.window.pressure_at(p, t),
             Some(_) => {
                 let b = &self.window.b;
-                let hydro = self.g * (b.eta_at(p.x) - p.y);
+                let hydro = k.g * (b.eta_at(p.x) - p.y);
                 hydro + self.scale(t) * (b.pressure_at(p) - hydro)
             }
         };
-        (u, self.rho0 * (1.0 + q / (self.c0 * self.c0)))
+        (u, k.rho0 * (1.0 + q / (k.c0 * k.c0)))
     }
 }
 
@@ -329,6 +341,7 @@ impl Coupled {
         let columns: Vec<Real> = (0..ncol).map(|i| x0 + i as Real * sdx).collect();
         let flow = bem.flow()?;
         let rho0 = case.tank.density;
+        let (spec_x_c, c0) = (spec.x_c, sph.eval.params.c0);
         let asleep = spec.wake_elevation.is_some();
         let taper_len = spec.wall_taper.unwrap_or(2.0 * sph.eval.kernel.support);
         let stop_time = case
@@ -382,6 +395,12 @@ impl Coupled {
             paddle_body,
             closed_base: None,
             potential0: 0.0,
+            flow_constants: FlowConstants {
+                x_c: spec_x_c,
+                rho0,
+                c0,
+                g,
+            },
             depth: h,
             g,
             rho0,
@@ -564,10 +583,7 @@ impl Coupled {
             }
             let flow = BufferFlow {
                 window: &self.window,
-                x_c: self.spec.x_c,
-                rho0: self.rho0,
-                c0: self.sph.eval.params.c0,
-                g: self.g,
+                k: self.flow_constants,
                 ramp: self.ramp,
             };
             self.sph.step_with(Some(&flow));
@@ -662,10 +678,7 @@ impl Coupled {
     fn buffer_flow(&self) -> BufferFlow<'_> {
         BufferFlow {
             window: &self.window,
-            x_c: self.spec.x_c,
-            rho0: self.rho0,
-            c0: self.sph.eval.params.c0,
-            g: self.g,
+            k: self.flow_constants,
             ramp: self.ramp,
         }
     }
@@ -685,10 +698,7 @@ impl Coupled {
         let dt = t1 - t0;
         let flow = BufferFlow {
             window: &self.window,
-            x_c: xc,
-            rho0,
-            c0: self.sph.eval.params.c0,
-            g: self.g,
+            k: self.flow_constants,
             ramp: self.ramp,
         };
         let g = |q: Vec2| Vec2::new(xc + q.x, q.y);
@@ -819,10 +829,7 @@ impl Coupled {
         // The BEM's flow (brought to rest with the buffer's once the BEM stopped).
         let flow = BufferFlow {
             window: &self.window,
-            x_c: xc,
-            rho0: self.rho0,
-            c0: self.sph.eval.params.c0,
-            g: self.g,
+            k: self.flow_constants,
             ramp: self.ramp,
         };
         self.sph

@@ -1175,17 +1175,30 @@ pub fn closed_tank_ghosts(
         dx,
         layers,
     );
+    add_bottom_and_end_wall(&mut g, 0.0, length, depth, top, dx, layers);
+    g
+}
+
+/// The bottom from `x_left` to L, then the end wall up to `top` and its corner.
+fn add_bottom_and_end_wall(
+    g: &mut GhostLayer,
+    x_left: Real,
+    length: Real,
+    depth: Real,
+    top: Real,
+    dx: Real,
+    layers: usize,
+) {
     let bottom = g.add_body("bottom", BodyMotion::Fixed);
     g.add_wall(
         bottom,
-        Vec2::new(0.0, -depth),
+        Vec2::new(x_left, -depth),
         Vec2::new(length, -depth),
         Vec2::new(0.0, -1.0),
         dx,
         layers,
     );
-    add_end_wall(&mut g, length, depth, top, dx, layers);
-    g
+    add_end_wall(g, length, depth, top, dx, layers);
 }
 
 /// The ghosts of a tank open at the left: the bottom from `x_left` (under an
@@ -1200,16 +1213,7 @@ pub fn open_tank_ghosts(
 ) -> GhostLayer {
     let mut g = GhostLayer::default();
     let top = (((depth + freeboard) / dx).round()) * dx - depth;
-    let bottom = g.add_body("bottom", BodyMotion::Fixed);
-    g.add_wall(
-        bottom,
-        Vec2::new(x_left, -depth),
-        Vec2::new(length, -depth),
-        Vec2::new(0.0, -1.0),
-        dx,
-        layers,
-    );
-    add_end_wall(&mut g, length, depth, top, dx, layers);
+    add_bottom_and_end_wall(&mut g, x_left, length, depth, top, dx, layers);
     g
 }
 
