@@ -553,10 +553,14 @@ fn coupled_run_writes_the_contract_and_needs_a_coupling_table() {
             .expect("json");
     assert_eq!(summary["solver"], "coupled");
     assert_eq!(summary["status"], "completed");
+    // The bundled packet feeds its SPH through the buffer: 64 x 10 particles from x_c =
+    // 9.6 H to 16 H, and the buffer's 7 columns (a kernel support of 4 dx and 3 dx) of 10
+    // left of x_c; none made or removed in 0.1 s (the SPH is still asleep).
     assert_eq!(
-        summary["particles"], 640,
-        "SPH from x_c = 9.6 H to 16 H at H/dx = 10"
+        summary["particles"], 710,
+        "SPH from x_c = 9.6 H to 16 H at H/dx = 10, and its buffer"
     );
+    assert_eq!(summary["buffer_particles_created"], 0);
     // The closing paragraph gives the coupled run's own figures.
     let text = String::from_utf8_lossy(&st.stdout);
     assert!(

@@ -102,6 +102,8 @@ sample_levels = 12
 max_travel = 0.5
 wake_elevation = 0.003
 wall_taper = 0.3
+bem_length = 14.5
+boundary = "buffer"
 [output]
 t_end = 1.0
 interval = 0.1
