@@ -175,7 +175,11 @@ struct FlowConstants {
     g: Real,
 }
 
-impl BufferFlow<'_> {
+impl<'a> BufferFlow<'a> {
+    fn new(window: &'a TimeWindow, k: FlowConstants, ramp: Option<(Real, Real)>) -> Self {
+        Self { window, k, ramp }
+    }
+
     /// The ramp's factor at t (1 before the BEM stopped).
     fn scale(&self, t: Real) -> Real {
         self.ramp
@@ -581,11 +585,7 @@ impl Coupled {
                 // are rebuilt then, whatever the buffer changes.
                 self.update_buffer(b);
             }
-            let flow = BufferFlow {
-                window: &self.window,
-                k: self.flow_constants,
-                ramp: self.ramp,
-            };
+            let flow = BufferFlow::new(&self.window, self.flow_constants, self.ramp);
             self.sph.step_with(Some(&flow));
             self.feed_buffer(b, t0, self.sph.t);
         } else {
@@ -676,11 +676,7 @@ impl Coupled {
     }
 
     fn buffer_flow(&self) -> BufferFlow<'_> {
-        BufferFlow {
-            window: &self.window,
-            k: self.flow_constants,
-            ramp: self.ramp,
-        }
+        BufferFlow::new(&self.window, self.flow_constants, self.ramp)
     }
 
     /// The water the BEM brings in through the buffer's left edge x_l = x_c - width
@@ -696,11 +692,7 @@ impl Coupled {
     fn feed_buffer(&mut self, b: Buffer, t0: Real, t1: Real) {
         let (dx, h, xc, rho0) = (self.sph.dx, self.depth, self.spec.x_c, self.rho0);
         let dt = t1 - t0;
-        let flow = BufferFlow {
-            window: &self.window,
-            k: self.flow_constants,
-            ramp: self.ramp,
-        };
+        let flow = BufferFlow::new(&self.window, self.flow_constants, self.ramp);
         let g = |q: Vec2| Vec2::new(xc + q.x, q.y);
         for p in &mut self.pending {
             let u1 = flow.velocity(t0, g(*p));
@@ -827,11 +819,7 @@ impl Coupled {
         // particles are prescribed.
         let open = self.buffer.is_some();
         // The BEM's flow (brought to rest with the buffer's once the BEM stopped).
-        let flow = BufferFlow {
-            window: &self.window,
-            k: self.flow_constants,
-            ramp: self.ramp,
-        };
+        let flow = BufferFlow::new(&self.window, self.flow_constants, self.ramp);
         self.sph
             .state
             .u
