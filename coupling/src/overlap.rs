@@ -156,12 +156,17 @@ impl Slice {
     }
 
     /// Level index and weight of height y in column i: linear in s between the
-    /// levels, extrapolated below the first and above the last (to s = 1.1).
+    /// levels, extrapolated below the first (down to the bottom, s = 0) and above the
+    /// last (to s = 1.1). Below the first level the extrapolation from the first two
+    /// carries the vertical velocity down to about zero at the bottom, and with it
+    /// dv/dy = -du/dx: held constant there (as until 2026-12-14), the flow had the
+    /// full du/dx as divergence in the bottom layer (half a level, H/24 with 12
+    /// levels), which compressed and stretched the buffer's bottom rows.
     fn level(&self, i: usize, y: Real) -> (usize, Real) {
         let n = self.levels;
         let s = ((y + self.depth) / (self.depth + self.eta[i])).clamp(0.0, 1.1);
-        let f = (s * n as Real - 0.5).clamp(0.0, (n - 1) as Real + 0.6 * n as Real);
-        let j = (f.floor() as usize).min(n - 2);
+        let f = (s * n as Real - 0.5).clamp(-0.5, (n - 1) as Real + 0.6 * n as Real);
+        let j = (f.floor().max(0.0) as usize).min(n - 2);
         (j, f - j as Real)
     }
 

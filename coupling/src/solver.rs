@@ -524,32 +524,7 @@ impl Coupled {
                 Err(CouplingError::BemOverturned { x, t })
                     if x > self.spec.x_c + self.spec.overlap =>
                 {
-                    self.bem_stopped = Some((x, t));
-                    // An SPH still asleep stays asleep: no wave has reached it, and none
-                    // will come through a wall at rest.
-                    let t0 = self.sph.t;
-                    if self.buffer.is_some() && self.woke_at.is_some() {
-                        // The buffer's flow, the BEM's last level, is brought to rest
-                        // over the same time as the wall's; then a wall at rest
-                        // closes it (below).
-                        self.ramp = Some((t0, self.stop_time));
-                    }
-                    let (x0, u0, _) = self.track.at(t0);
-                    let dt = self.stop_time;
-                    let x_rest = x0 + 0.5 * u0 * dt;
-                    let travel = self.spec.max_travel(self.depth);
-                    if x_rest.abs() > travel {
-                        return Err(CouplingError::Case(format!(
-                            "the coupling wall, brought to rest over {dt:.4} s after the BEM stopped, would travel {x_rest:.4} m from x_c, beyond coupling.max_travel = {travel} m"
-                        )));
-                    }
-                    self.set_wall(PistonTrack {
-                        t0,
-                        x0,
-                        u0,
-                        a: -u0 / dt,
-                    });
-                    self.stop_at = t0 + dt;
+                    self.stop_bem(x, t)?;
                 }
                 r => r?,
             }
@@ -615,6 +590,45 @@ impl Coupled {
             self.mass_in += self.rho0 * (xw1 - xw0) * (self.depth + eta);
         }
         self.sph_time += start.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// Ends the BEM's part of the run at the SPH's current time, as [`Coupled::step`]
+    /// does when the BEM overturns beyond x_c + L_o at (x, t) (m, s): the coupling
+    /// wall (or, with the buffer, the buffer's flow) is brought to rest over
+    /// `stop_time` and the SPH domain goes on alone, closed by a wall at rest. Public
+    /// so that a driver can end the far field itself (and a test can exercise the
+    /// stop without a breaking wave). Does nothing if the BEM has already stopped.
+    pub fn stop_bem(&mut self, x: Real, t: Real) -> Result<(), CouplingError> {
+        if self.bem_stopped.is_some() {
+            return Ok(());
+        }
+        self.bem_stopped = Some((x, t));
+        // An SPH still asleep stays asleep: no wave has reached it, and none
+        // will come through a wall at rest.
+        let t0 = self.sph.t;
+        if self.buffer.is_some() && self.woke_at.is_some() {
+            // The buffer's flow, the BEM's last level, is brought to rest
+            // over the same time as the wall's; then a wall at rest
+            // closes it (in `step`).
+            self.ramp = Some((t0, self.stop_time));
+        }
+        let (x0, u0, _) = self.track.at(t0);
+        let dt = self.stop_time;
+        let x_rest = x0 + 0.5 * u0 * dt;
+        let travel = self.spec.max_travel(self.depth);
+        if x_rest.abs() > travel {
+            return Err(CouplingError::Case(format!(
+                "the coupling wall, brought to rest over {dt:.4} s after the BEM stopped, would travel {x_rest:.4} m from x_c, beyond coupling.max_travel = {travel} m"
+            )));
+        }
+        self.set_wall(PistonTrack {
+            t0,
+            x0,
+            u0,
+            a: -u0 / dt,
+        });
+        self.stop_at = t0 + dt;
         Ok(())
     }
 

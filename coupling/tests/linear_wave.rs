@@ -125,7 +125,8 @@ fn follows_balances_and_passes(set: &[&str]) {
     // T(kH) 2A/(kH) = 0.62 A at kH = pi, an elevation error of about 0.38 A; a wall
     // that does not follow the BEM's flux breaks the mass balance at order 1.
     // The buffer (`coupling.boundary = "buffer"`) is held to the same bounds; measured:
-    // elevation 0.144 A, velocity rms 0.010 A omega, mass balance 0.021 (the SPH domain's
+    // elevation 0.138 A, velocity rms 0.010 A omega, mass balance 0.020 (0.144 A, 0.010,
+    // 0.021 before the BEM's velocity was extrapolated below its first level; the SPH domain's
     // mass taken with each particle spread over a kernel support: spread over its own
     // cell, 0.062, the error of a fraction of a particle's mass per row across x_c; a
     // buffer sliding its particles along their rows instead of moving them with the
@@ -227,5 +228,94 @@ fn sleeping_sph_wakes_with_the_wave_and_then_carries_the_same_wave() {
     assert!(
         max_bal < 0.025 * max_in,
         "mass balance {max_bal} of {max_in}"
+    );
+}
+
+/// The buffer when the BEM stops (as it does when the wave overturns in the BEM's
+/// sponge, beyond the overlap): its flow is brought to rest over a quarter period, a
+/// wall at rest at x_c then closes the SPH domain, and the SPH goes on alone. Here
+/// the stop is called while the wave fills the overlap (t = 7.5 s: the front passed
+/// x_c + L_o near 6.8 s), at the full speed of its flow. What must hold: the SPH
+/// stays stable through the ramp and the closing, and the waves it still holds stay
+/// waves (no speed above the running test's bound, 3 A omega); after the closing no
+/// particle is left of the wall and the domain's mass is constant (a closed tank); the
+/// mass balance holds up to the stop with the running buffer's bound.
+#[test]
+fn buffer_brought_to_rest_and_closed_when_the_bem_stops() {
+    let set = vec!["coupling.boundary=\"buffer\"".to_string()];
+    let case = Case::parse(CASE, "coupled_linear.toml", &set).expect("parses");
+    let mut c = Coupled::new(&case, None, None).expect("builds");
+    let omega = tank::theory::omega_from_wavelength(2.0, 1.0, 9.81);
+    let u_scale = 0.05 * omega;
+    let (t_stop, t_end) = (7.5, 9.0);
+    let mass0 = c.sph.mass();
+    let (mut max_in, mut max_bal, mut bal_at_stop): (Real, Real, Real) = (0.0, 0.0, 0.0);
+    let mut closed: Option<(Real, Real)> = None; // (t, SPH mass) at the closing
+    let mut max_speed_after: Real = 0.0;
+    let mut next = 0.0;
+    while c.t() < t_end {
+        if c.bem_stopped.is_none() && c.t() >= t_stop {
+            bal_at_stop = max_bal;
+            let x = c.spec.x_c + c.spec.overlap + 0.5;
+            c.stop_bem(x, c.bem.t).expect("the stop is accepted");
+        }
+        c.step().expect("coupled step");
+        c.sph
+            .check()
+            .expect("SPH stays stable through the ramp and the closing");
+        if let (None, Some(tc)) = (closed, c.buffer_log.closed_at) {
+            closed = Some((tc, c.sph.mass()));
+        }
+        if let Some((_, m_closed)) = closed {
+            assert!(c.buffer.is_none(), "the buffer is gone once closed");
+            // (to rounding: the particles are reordered, and with them the sum)
+            let dm = (c.sph.mass() - m_closed).abs();
+            assert!(dm < 1e-12 * m_closed, "a closed tank keeps its mass: {dm}");
+            let top = c
+                .sph
+                .state
+                .u
+                .iter()
+                .fold(0.0 as Real, |m, u| m.max(u.norm()));
+            max_speed_after = max_speed_after.max(top);
+        }
+        if c.t() < next {
+            continue;
+        }
+        next += 0.05;
+        let field = c.sph_field();
+        let dm = c.mass_change(&field, mass0);
+        max_in = max_in.max(c.mass_in.abs());
+        max_bal = max_bal.max((c.mass_in - dm).abs());
+    }
+    let (tc, _) = closed.expect("the buffer was closed");
+    let left = c.sph.state.r.iter().filter(|r| r.x < 0.0).count();
+    eprintln!(
+        "stop at {t_stop} s, closed at {tc:.4} s (stop time {:.4} s); mass: max |in| = {max_in:.4e} kg/m, \
+         max |in - change| up to the stop {bal_at_stop:.4e} kg/m ({:.3}), over the whole run {max_bal:.4e} ({:.3}); \
+         largest speed after the closing {max_speed_after:.4e} m/s (A omega = {u_scale:.4e}); \
+         particles left of the wall {left}; log {:?}",
+        c.stop_time,
+        bal_at_stop / max_in,
+        max_bal / max_in,
+        c.buffer_log
+    );
+    // Closed one ramp after the stop (within an SPH step of it).
+    assert!(
+        (tc - (t_stop + c.stop_time)).abs() < 2.0 * c.sph.dt,
+        "closed at {tc}"
+    );
+    assert_eq!(left, 0, "particles left of the wall at x_c");
+    assert!(
+        max_speed_after < 3.0 * u_scale,
+        "speed after the closing {max_speed_after}"
+    );
+    // Up to the stop, the running buffer's bound. Over the ramp the flux is the BEM's
+    // last level scaled down, with the BEM's surface held where it was: not the BEM's
+    // flux any more but a made-up one, whose balance with the SPH is measured (0.026
+    // over the whole run) and reported by the runs, not held to the coupling's bound.
+    assert!(
+        bal_at_stop < 0.025 * max_in,
+        "mass balance up to the stop {bal_at_stop} of {max_in}"
     );
 }
