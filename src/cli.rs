@@ -222,7 +222,8 @@ pub enum ReportKind {
     /// The extreme and stiff cases of cases/extreme/, coarse and short: how each ended (Markdown + CSV).
     Stability,
     /// The focused packet with BEM, SPH and coupled at H/dx = 25, 50, 100, 200 up to
-    /// --max-resolution (Figs. 13 and 15, eps_R and wall time).
+    /// --max-resolution (Figs. 13 and 15, eps_R and wall time); finished pure SPH runs
+    /// above it found in <out>/runs/sph_<H/dx> join the eps_R table and the convergence.
     Packet,
 }
 

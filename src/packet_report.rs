@@ -11,7 +11,10 @@
 //! plunge (Fig. 15 right) from the case's `output.particle_snapshots`.
 //!
 //! Runs are kept in `<out>/runs/<solver>_<H/dx>` and reused when their
-//! summary.json exists (delete a folder to redo it).
+//! summary.json exists (delete a folder to redo it). A finished pure SPH run at a
+//! resolution above those requested (`runs/sph_100`, made by `nwt run ... --out` or
+//! resumed by `nwt resume`: about 6 h on one thread, too long for one call) is taken
+//! into the eps_R table and the convergence analysis too; it is never started here.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -104,6 +107,36 @@ fn run(
     })
 }
 
+/// The finished pure SPH runs in `runs` (`sph_<H/dx>` with a summary.json) at
+/// resolutions not in `resolutions`, by resolution.
+fn finished_sph_runs(runs: &Path, resolutions: &[u32]) -> Vec<Run> {
+    let mut found: Vec<(u32, Run)> = std::fs::read_dir(runs)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| {
+            let label = e.file_name().to_str()?.to_owned();
+            let r: u32 = label.strip_prefix("sph_")?.parse().ok()?;
+            if resolutions.contains(&r) {
+                return None;
+            }
+            let dir = e.path();
+            let summary = load_summary(&dir)?;
+            eprintln!("report packet: reusing {} (SPH only)", dir.display());
+            Some((
+                r,
+                Run {
+                    label,
+                    dir,
+                    summary,
+                },
+            ))
+        })
+        .collect();
+    found.sort_by_key(|(r, _)| *r);
+    found.into_iter().map(|(_, run)| run).collect()
+}
+
 /// A CSV file of this program as (names, rows) ([`read_csv`] gives columns).
 fn csv_rows(p: &Path) -> Result<(Vec<String>, Vec<Vec<Real>>)> {
     let (names, cols) = read_csv(p).with_context(|| format!("reading {}", p.display()))?;
@@ -165,6 +198,7 @@ pub fn packet(
         others.push(run(&case, "sph", Some(r), &runs_dir, pool, threads)?);
         others.push(run(&case, "coupled", Some(r), &runs_dir, pool, threads)?);
     }
+    others.extend(finished_sph_runs(&runs_dir, resolutions));
     let (names, bdata) = probes(&bem.dir)?;
     let t_bem_end = bdata.last().map_or(0.0, |r| r[0] / ts);
     let window = (0.0, T_COMPARE.min(t_bem_end));
@@ -503,7 +537,7 @@ pub fn packet(
 
 #[cfg(test)]
 mod tests {
-    use super::speed_up;
+    use super::{finished_sph_runs, speed_up};
 
     /// The figures of reports/packet (BENCHMARKS.md, "Coupled packet"): the pure SPH at
     /// H/dx = 50 took 2785.0 s to t = 19.1578 s, the coupled run 556.8 s to 14.4555 s,
@@ -517,5 +551,41 @@ mod tests {
         // Equal ends: the plain ratio; a longer coupled run: the whole runs.
         assert!((speed_up(10.0, 300.0, 10.0, 100.0) - 3.0).abs() < 1e-12);
         assert!((speed_up(5.0, 300.0, 10.0, 100.0) - 3.0).abs() < 1e-12);
+    }
+
+    /// Only finished pure SPH runs at resolutions not requested are taken: an unfinished
+    /// one (a checkpoint, no summary.json), a requested one, a coupled one and a folder
+    /// that only looks like one are not.
+    #[test]
+    fn finished_sph_runs_are_found_by_resolution() {
+        let root = std::env::temp_dir().join(format!("nwt_packet_runs_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let summary = |r: u32| {
+            format!(
+                r#"{{"case":"packet","solver":"sph","status":"completed","resolution":{r},"steps":1,"dt":0.1,"t_end":1.0,"wall_time":2.0,"threads":1}}"#
+            )
+        };
+        for (dir, with_summary) in [
+            ("sph_200", true),
+            ("sph_100", true),
+            ("sph_50", true),
+            ("sph_400", false),
+            ("coupled_100", true),
+            ("sph_x", true),
+        ] {
+            let d = root.join(dir);
+            std::fs::create_dir_all(&d).unwrap();
+            if with_summary {
+                std::fs::write(d.join("summary.json"), summary(100)).unwrap();
+            } else {
+                std::fs::write(d.join("checkpoint.bin"), b"").unwrap();
+            }
+        }
+        let found: Vec<String> = finished_sph_runs(&root, &[25, 50])
+            .into_iter()
+            .map(|r| r.label)
+            .collect();
+        std::fs::remove_dir_all(&root).unwrap();
+        assert_eq!(found, ["sph_100", "sph_200"]);
     }
 }
