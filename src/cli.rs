@@ -373,6 +373,26 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     )));
                 }
             }
+            if let Some(v) = vtk_every {
+                if !(v.is_finite() && v > 0.0) {
+                    return Ok(bad_input(format!(
+                        "--vtk-every {v}: must be a positive number of seconds"
+                    )));
+                }
+            }
+            // What the coupled run cannot do yet is refused, not silently left out.
+            if solver == SolverChoice::Coupled {
+                if checkpoint_every.is_some() {
+                    return Ok(bad_input(
+                        "--checkpoint-every: the coupled solver has no checkpoint yet (the sph and bem solvers have); a killed coupled run keeps every file it wrote",
+                    ));
+                }
+                if vtk_every.is_some() {
+                    return Ok(bad_input(
+                        "--vtk-every: the coupled solver writes no ParaView series yet; its particles are written at the case's output.particle_snapshots (particles/<t>.csv)",
+                    ));
+                }
+            }
             if let Err(e) = check_out_dir(&out, force) {
                 return Ok(bad_input(e));
             }
@@ -405,13 +425,6 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
             let (pool, n) = pool(threads)?;
-            if let Some(v) = vtk_every {
-                if !(v.is_finite() && v > 0.0) {
-                    return Ok(bad_input(format!(
-                        "--vtk-every {v}: must be a positive number of seconds"
-                    )));
-                }
-            }
             let ctl = crate::resume::Control {
                 vtk_every,
                 vtk_ghosts,

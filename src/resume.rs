@@ -122,8 +122,9 @@ pub fn run_controlled(
             })?
         }
         SolverChoice::Coupled => {
-            // The coupled run has no checkpoint yet: --checkpoint-every and Ctrl-C
-            // apply to the SPH and the BEM runs (a killed coupled run keeps its whole files).
+            // The coupled run has no checkpoint yet: `nwt run` refuses
+            // --checkpoint-every (and --vtk-every) with it; Ctrl-C kills it, and a
+            // killed coupled run keeps its whole files.
             let opts = coupling::RunOptions {
                 threads,
                 progress: Some(progress),
