@@ -5,6 +5,7 @@
 //! such waves is tested in the bem crate against Biesel's linear theory.
 
 use coupling::Coupled;
+use sph::probes::ProbeField;
 use tank::math::{Real, Vec2};
 use tank::Case;
 
@@ -34,6 +35,30 @@ t_end = 12.5
 interval = 0.05
 "#;
 
+/// The mass balance of a coupled run, sampled: the largest |mass in| and the largest
+/// |mass in - the SPH domain's mass change| (kg/m).
+struct Balance {
+    mass0: Real,
+    max_in: Real,
+    max_bal: Real,
+}
+
+impl Balance {
+    fn new(c: &Coupled) -> Self {
+        Self {
+            mass0: c.sph.mass(),
+            max_in: 0.0,
+            max_bal: 0.0,
+        }
+    }
+
+    fn sample(&mut self, c: &Coupled, field: &ProbeField<'_>) {
+        let dm = c.mass_change(field, self.mass0);
+        self.max_in = self.max_in.max(c.mass_in.abs());
+        self.max_bal = self.max_bal.max((c.mass_in - dm).abs());
+    }
+}
+
 #[test]
 fn overlap_follows_the_bem_mass_balances_and_the_reflection_passes() {
     follows_balances_and_passes(&[]);
@@ -60,11 +85,10 @@ fn follows_balances_and_passes(set: &[&str]) {
     let mut max_eta_bem: Real = 0.0;
     let mut vel_err2 = 0.0;
     let mut vel_n = 0usize;
-    let (mut max_in, mut max_bal): (Real, Real) = (0.0, 0.0);
+    let mut bal = Balance::new(&c);
     let mut max_zone_speed: Real = 0.0;
     let mut max_zone_eta: Real = 0.0;
     let mut next = 0.0;
-    let mass0 = c.sph.mass();
     while c.t() < 12.5 {
         c.step().expect("coupled step");
         c.sph.check().expect("SPH stays stable");
@@ -74,9 +98,7 @@ fn follows_balances_and_passes(set: &[&str]) {
         }
         next += 0.05;
         let field = c.sph_field();
-        let dm = c.mass_change(&field, mass0);
-        max_in = max_in.max(c.mass_in.abs());
-        max_bal = max_bal.max((c.mass_in - dm).abs());
+        bal.sample(&c, &field);
         // Elevation in the second half of the overlap (weights 0.95 to 0), SPH's own.
         for &x in &[xc + 0.5 * lo, xc + 0.75 * lo, xc + lo] {
             let es = field.elevation(x - xc).expect("water at the probe");
@@ -100,6 +122,7 @@ fn follows_balances_and_passes(set: &[&str]) {
         }
     }
     let vel_rms = (vel_err2 / vel_n as Real).sqrt();
+    let (max_in, max_bal) = (bal.max_in, bal.max_bal);
     eprintln!(
         "overlap: max |eta_sph - eta_bem| = {max_eta_err:.4e} m (BEM max {max_eta_bem:.4e} m, A = {a}); \
          rms |u_sph - u_bem| = {vel_rms:.4e} m/s (A omega = {u_scale:.4e}); \
@@ -170,8 +193,7 @@ fn sleeping_sph_wakes_with_the_wave_and_then_carries_the_same_wave() {
     let (xc, a) = (3.0, 0.05);
     let probes = [xc + 0.5, xc + 1.0, xc + 2.0, xc + 3.0];
     let (mut max_diff, mut max_eta): (Real, Real) = (0.0, 0.0);
-    let (mut max_in, mut max_bal): (Real, Real) = (0.0, 0.0);
-    let mass0 = sleep.sph.mass();
+    let mut bal = Balance::new(&sleep);
     let mut next = 0.0;
     while awake.t() < t_end {
         awake.step().expect("awake step");
@@ -194,10 +216,9 @@ fn sleeping_sph_wakes_with_the_wave_and_then_carries_the_same_wave() {
             max_diff = max_diff.max((ea - es).abs());
             max_eta = max_eta.max(ea.abs());
         }
-        let dm = sleep.mass_change(&fs, mass0);
-        max_in = max_in.max(sleep.mass_in.abs());
-        max_bal = max_bal.max((sleep.mass_in - dm).abs());
+        bal.sample(&sleep, &fs);
     }
+    let (max_in, max_bal) = (bal.max_in, bal.max_bal);
     let woke = sleep.woke_at.expect("the wave woke the SPH");
     let skipped = (woke / sleep.sph.dt).round() as i64;
     eprintln!(
@@ -248,14 +269,14 @@ fn buffer_brought_to_rest_and_closed_when_the_bem_stops() {
     let omega = tank::theory::omega_from_wavelength(2.0, 1.0, 9.81);
     let u_scale = 0.05 * omega;
     let (t_stop, t_end) = (7.5, 9.0);
-    let mass0 = c.sph.mass();
-    let (mut max_in, mut max_bal, mut bal_at_stop): (Real, Real, Real) = (0.0, 0.0, 0.0);
+    let mut bal = Balance::new(&c);
+    let mut bal_at_stop: Real = 0.0;
     let mut closed: Option<(Real, Real)> = None; // (t, SPH mass) at the closing
     let mut max_speed_after: Real = 0.0;
     let mut next = 0.0;
     while c.t() < t_end {
         if c.bem_stopped.is_none() && c.t() >= t_stop {
-            bal_at_stop = max_bal;
+            bal_at_stop = bal.max_bal;
             let x = c.spec.x_c + c.spec.overlap + 0.5;
             c.stop_bem(x, c.bem.t).expect("the stop is accepted");
         }
@@ -283,11 +304,9 @@ fn buffer_brought_to_rest_and_closed_when_the_bem_stops() {
             continue;
         }
         next += 0.05;
-        let field = c.sph_field();
-        let dm = c.mass_change(&field, mass0);
-        max_in = max_in.max(c.mass_in.abs());
-        max_bal = max_bal.max((c.mass_in - dm).abs());
+        bal.sample(&c, &c.sph_field());
     }
+    let (max_in, max_bal) = (bal.max_in, bal.max_bal);
     let (tc, _) = closed.expect("the buffer was closed");
     let left = c.sph.state.r.iter().filter(|r| r.x < 0.0).count();
     eprintln!(
