@@ -560,11 +560,7 @@ mod tests {
     fn finished_sph_runs_are_found_by_resolution() {
         let root = std::env::temp_dir().join(format!("nwt_packet_runs_{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&root);
-        let summary = |r: u32| {
-            format!(
-                r#"{{"case":"packet","solver":"sph","status":"completed","resolution":{r},"steps":1,"dt":0.1,"t_end":1.0,"wall_time":2.0,"threads":1}}"#
-            )
-        };
+        let summary = r#"{"case":"packet","solver":"sph","status":"completed","resolution":100,"steps":1,"dt":0.1,"t_end":1.0,"wall_time":2.0,"threads":1}"#;
         for (dir, with_summary) in [
             ("sph_200", true),
             ("sph_100", true),
@@ -576,7 +572,7 @@ mod tests {
             let d = root.join(dir);
             std::fs::create_dir_all(&d).unwrap();
             if with_summary {
-                std::fs::write(d.join("summary.json"), summary(100)).unwrap();
+                std::fs::write(d.join("summary.json"), summary).unwrap();
             } else {
                 std::fs::write(d.join("checkpoint.bin"), b"").unwrap();
             }

@@ -123,10 +123,9 @@ pub struct Coupled {
     closed_base: Option<Real>,
     /// Potential energy of the particles right of x_c at t = 0 (see [`Coupled::energies`]).
     potential0: Real,
+    /// x_c, rho0, c0 and g (for the buffer's flow, and the mass bookkeeping's rho0).
     flow_constants: FlowConstants,
     depth: Real,
-    g: Real,
-    rho0: Real,
 }
 
 /// The inflow/outflow buffer left of x_c (local x in [-width, 0)).
@@ -406,8 +405,6 @@ impl Coupled {
                 g,
             },
             depth: h,
-            g,
-            rho0,
         };
         let s0 = c.sample();
         c.window.b = s0;
@@ -422,7 +419,7 @@ impl Coupled {
         let levels = self.spec.sample_levels;
         let eta: Vec<Real> = self.columns.iter().map(|&x| self.bem.eta_at(x)).collect();
         let pts = Slice::points(&self.columns, &eta, levels, self.depth);
-        let v = bem::interior::evaluate(&self.flow, self.g, &pts);
+        let v = bem::interior::evaluate(&self.flow, self.flow_constants.g, &pts);
         let u = v.iter().map(|v| v.velocity).collect();
         let p = v.iter().map(|v| v.pressure).collect();
         Slice::new(self.bem.t, self.columns.clone(), eta, levels, self.depth, u).with_pressure(p)
@@ -587,7 +584,7 @@ impl Coupled {
             let eta = field
                 .elevation(xw1 + self.sph.eval.kernel.support)
                 .unwrap_or(0.0);
-            self.mass_in += self.rho0 * (xw1 - xw0) * (self.depth + eta);
+            self.mass_in += self.flow_constants.rho0 * (xw1 - xw0) * (self.depth + eta);
         }
         self.sph_time += start.elapsed().as_secs_f64();
         Ok(())
@@ -704,7 +701,12 @@ impl Coupled {
     /// band's unfinished particle is what leaves first. The particles are kept in
     /// `pending`, moved with the BEM's flow (midpoint rule), until the next update.
     fn feed_buffer(&mut self, b: Buffer, t0: Real, t1: Real) {
-        let (dx, h, xc, rho0) = (self.sph.dx, self.depth, self.spec.x_c, self.rho0);
+        let (dx, h, xc, rho0) = (
+            self.sph.dx,
+            self.depth,
+            self.spec.x_c,
+            self.flow_constants.rho0,
+        );
         let dt = t1 - t0;
         let flow = BufferFlow::new(&self.window, self.flow_constants, self.ramp);
         let g = |q: Vec2| Vec2::new(xc + q.x, q.y);
@@ -796,7 +798,7 @@ impl Coupled {
     fn mass_through_x_c(&self, t0: Real, t1: Real) -> Real {
         let xc = self.spec.x_c;
         let q = 0.5 * (self.window.flux_at(xc, t0) + self.window.flux_at(xc, t1));
-        self.rho0 * q * (t1 - t0)
+        self.flow_constants.rho0 * q * (t1 - t0)
     }
 
     /// Puts any particle behind the moving wall's face (local x < X) back to a
@@ -964,7 +966,7 @@ impl Coupled {
         } else {
             field.elevation(0.5 * x).unwrap_or(Real::NAN)
         };
-        self.sph.mass() - mass0 + self.rho0 * x * (self.depth + eta)
+        self.sph.mass() - mass0 + self.flow_constants.rho0 * x * (self.depth + eta)
     }
 
     /// The change of the SPH's water area in [x_c, L] since t = 0, rho0 times the
@@ -972,6 +974,6 @@ impl Coupled {
     /// bookkeeping but biased by the fill-fraction surface (at A/dx = 1 it reads a
     /// mean level about 3% of A off when waves are present).
     pub fn area_change(&self, field: &ProbeField<'_>) -> Real {
-        self.rho0 * (self.area(field) - self.area0)
+        self.flow_constants.rho0 * (self.area(field) - self.area0)
     }
 }

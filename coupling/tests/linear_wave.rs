@@ -331,8 +331,8 @@ fn buffer_brought_to_rest_and_closed_when_the_bem_stops() {
     );
     // Up to the stop, the running buffer's bound. Over the ramp the flux is the BEM's
     // last level scaled down, with the BEM's surface held where it was: not the BEM's
-    // flux any more but a made-up one, whose balance with the SPH is measured (0.026
-    // over the whole run) and reported by the runs, not held to the coupling's bound.
+    // flux any more but a made-up one, whose balance with the SPH is measured (0.025
+    // over the whole run, 0.020 up to the stop) and reported by the runs, not held to the coupling's bound.
     assert!(
         bal_at_stop < 0.025 * max_in,
         "mass balance up to the stop {bal_at_stop} of {max_in}"
