@@ -169,6 +169,11 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
             put("buffer_particles_removed", log.removed.into());
             put("buffer_particles_removed_above_the_bem_surface", log.removed_above.into());
             put("buffer_closed_by_a_wall_at_s", log.closed_at.into());
+            if let Some(tau) = c.spec.mass_correction_time {
+                put("mass_correction_time_s", tau.into());
+                put("mass_correction_max_abs_m_s", c.mass_correction_max.into());
+                put("mass_corrected_kg_m", c.mass_corrected.into());
+            }
         }
         _ => put(
             "coupling_boundary",

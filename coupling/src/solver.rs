@@ -21,7 +21,15 @@
 //! particles' resolution: the mass through x_c is rho0 int Q(x_c) dt, and the SPH
 //! domain's change is the mass right of x_c. If the BEM stops (an overturning in
 //! its sponge), the buffer's flow (the BEM's last level) is brought to rest over a
-//! quarter period, and a wall at rest then closes the SPH domain.
+//! quarter period, and a wall at rest then closes the SPH domain, with the overlap
+//! a sponge in front of it (`damp_overlap`).
+//!
+//! What leaves the SPH domain by x_c in an outflow is the SPH's own water, and in the
+//! packet's largest waves the buffer's hand-over falls 2-3% of the largest inflow
+//! short of the BEM's flux. With `coupling.mass_correction_time` = tau, that
+//! imbalance D is fed back as a depth-uniform velocity -D / (rho0 (H + eta) tau) on
+//! top of the BEM's, in the buffer and (with the relaxation weight) in the overlap,
+//! and decays as exp(-t/tau) ([`Coupled::step`], `set_mass_correction`).
 //!
 //! **The moving wall** (`"wall"`, the default of the earlier cases). The SPH
 //! domain is a piston tank whose piston rests at x_c; the
@@ -106,6 +114,17 @@ pub struct Coupled {
     pub buffer: Option<Buffer>,
     /// What the buffer did, also after it was closed by a wall when the BEM stopped.
     pub buffer_log: BufferLog,
+    /// The mass correction's velocity (m/s) over the current step, 0 without one
+    /// (`coupling.mass_correction_time`; see [`Coupled::step`]).
+    pub mass_correction: Real,
+    /// Its largest |value| so far (m/s).
+    pub mass_correction_max: Real,
+    /// The mass (kg/m) it has moved through x_c so far, rho0 int (H + eta) du dt, on
+    /// top of the BEM's flux (not counted in `mass_in`).
+    pub mass_corrected: Real,
+    /// Once the buffer was closed by a wall: the peak damping rate (1/s) of the
+    /// overlap's sponge (see `damp_overlap`).
+    pub closed_damping: Option<Real>,
     /// Inflow (m^2) accumulated by each band of the buffer's left edge (see `feed_buffer`).
     inflow: Vec<Real>,
     /// Particles made at the buffer's left edge, not yet in the SPH (local x).
@@ -159,6 +178,9 @@ struct BufferFlow<'a> {
     window: &'a TimeWindow,
     k: FlowConstants,
     ramp: Option<(Real, Real)>,
+    /// The mass correction's velocity (m/s), added to the BEM's x velocity before
+    /// the BEM stopped (see `coupling.mass_correction_time`).
+    du: Real,
 }
 
 /// What [`BufferFlow`] needs besides the BEM's flow.
@@ -175,8 +197,13 @@ struct FlowConstants {
 }
 
 impl<'a> BufferFlow<'a> {
-    fn new(window: &'a TimeWindow, k: FlowConstants, ramp: Option<(Real, Real)>) -> Self {
-        Self { window, k, ramp }
+    fn new(window: &'a TimeWindow, k: FlowConstants, ramp: Option<(Real, Real)>, du: Real) -> Self {
+        Self {
+            window,
+            k,
+            ramp,
+            du,
+        }
     }
 
     /// The ramp's factor at t (1 before the BEM stopped).
@@ -188,7 +215,7 @@ impl<'a> BufferFlow<'a> {
     /// Velocity (m/s) at global p.
     fn velocity(&self, t: Real, p: Vec2) -> Vec2 {
         match self.ramp {
-            None => self.window.velocity_at(p, t),
+            None => self.window.velocity_at(p, t) + Vec2::new(self.du, 0.0),
             Some(_) => self.scale(t) * self.window.b.velocity_at(p),
         }
     }
@@ -397,6 +424,10 @@ impl Coupled {
             columns,
             paddle_body,
             closed_base: None,
+            mass_correction: 0.0,
+            mass_correction_max: 0.0,
+            mass_corrected: 0.0,
+            closed_damping: None,
             potential0: 0.0,
             flow_constants: FlowConstants {
                 x_c: spec_x_c,
@@ -551,23 +582,35 @@ impl Coupled {
             return Ok(());
         }
         let (xw0, _, _) = self.track.at(t0);
+        self.set_mass_correction(t0);
         if let Some(b) = self.buffer {
             if self.sph.at_rebuild() {
                 // With the reordering the next step does anyway: the neighbour lists
                 // are rebuilt then, whatever the buffer changes.
                 self.update_buffer(b);
             }
-            let flow = BufferFlow::new(&self.window, self.flow_constants, self.ramp);
+            let flow = BufferFlow::new(
+                &self.window,
+                self.flow_constants,
+                self.ramp,
+                self.mass_correction,
+            );
             self.sph.step_with(Some(&flow));
             self.feed_buffer(b, t0, self.sph.t);
         } else {
             self.sph.step();
             self.keep_in_front();
+            self.damp_overlap();
         }
         let t1 = self.sph.t;
         if self.bem_stopped.is_none() {
             self.relax();
             self.mass_in += self.mass_through_x_c(t0, t1);
+            if self.mass_correction != 0.0 {
+                let e = self.window.eta_at(self.spec.x_c, 0.5 * (t0 + t1));
+                self.mass_corrected +=
+                    self.flow_constants.rho0 * (self.depth + e) * self.mass_correction * (t1 - t0);
+            }
         } else if self.buffer.is_some() {
             // The buffer and the overlap are brought to rest together: the relaxation
             // goes on toward the ramped flow. The BEM's last flux (the window holds its
@@ -588,6 +631,37 @@ impl Coupled {
         }
         self.sph_time += start.elapsed().as_secs_f64();
         Ok(())
+    }
+
+    /// The mass correction's velocity for the step from t0 (`coupling.mass_correction_time`
+    /// = tau; buffer only, and only while the BEM runs):
+    /// du = -D / (rho0 (H + eta(x_c, t0)) tau), D = the SPH domain's mass change less
+    /// `mass_in` at t0, a depth-uniform velocity added to the BEM's in the buffer and,
+    /// with the relaxation weight, in the overlap. It moves rho0 (H + eta) du = -D/tau
+    /// through x_c: D decays as exp(-t/tau), and what is left of it is what the
+    /// imbalance grows by over about tau.
+    ///
+    /// Why: the buffer hands over the BEM's water to the particles' resolution, but
+    /// what leaves the SPH domain by x_c in an outflow is the SPH's own water, its
+    /// surface and particle arrangement the SPH's, not the BEM's, and in the packet's
+    /// two largest waves the two differ by 1-3% of the largest inflow
+    /// (reports/packet/NOTE.md). The correction takes what the BEM's flux says
+    /// as the truth for the far field, as a conservative coupling must: the BEM is
+    /// mass conserving to its own accuracy, the SPH's domain gets what it sends.
+    fn set_mass_correction(&mut self, t0: Real) {
+        self.mass_correction = 0.0;
+        let (Some(b), Some(tau), None) = (
+            self.buffer,
+            self.spec.mass_correction_time,
+            self.bem_stopped,
+        ) else {
+            return;
+        };
+        let d = self.domain_mass() - b.domain_mass0 - self.mass_in;
+        let e = self.window.eta_at(self.spec.x_c, t0);
+        let du = -d / (self.flow_constants.rho0 * (self.depth + e) * tau);
+        self.mass_correction = du;
+        self.mass_correction_max = self.mass_correction_max.max(du.abs());
     }
 
     /// Ends the BEM's part of the run at the SPH's current time, as [`Coupled::step`]
@@ -687,7 +761,12 @@ impl Coupled {
     }
 
     fn buffer_flow(&self) -> BufferFlow<'_> {
-        BufferFlow::new(&self.window, self.flow_constants, self.ramp)
+        BufferFlow::new(
+            &self.window,
+            self.flow_constants,
+            self.ramp,
+            self.mass_correction,
+        )
     }
 
     /// The water the BEM brings in through the buffer's left edge x_l = x_c - width
@@ -708,7 +787,12 @@ impl Coupled {
             self.flow_constants.rho0,
         );
         let dt = t1 - t0;
-        let flow = BufferFlow::new(&self.window, self.flow_constants, self.ramp);
+        let flow = BufferFlow::new(
+            &self.window,
+            self.flow_constants,
+            self.ramp,
+            self.mass_correction,
+        );
         let g = |q: Vec2| Vec2::new(xc + q.x, q.y);
         for p in &mut self.pending {
             let u1 = flow.velocity(t0, g(*p));
@@ -791,6 +875,7 @@ impl Coupled {
         self.sph.retain(&keep);
         self.closed_base = Some(self.sph.mass() - change);
         self.buffer_log.closed_at = Some(t0);
+        self.closed_damping = Some(0.5 * std::f64::consts::PI / self.stop_time);
     }
 
     /// The mass (kg/m) the BEM's flux carries through x_c over [t0, t1], rho0 int Q dt:
@@ -799,6 +884,33 @@ impl Coupled {
         let xc = self.spec.x_c;
         let q = 0.5 * (self.window.flux_at(xc, t0) + self.window.flux_at(xc, t1));
         self.flow_constants.rho0 * q * (t1 - t0)
+    }
+
+    /// Once the buffer was closed by a wall at x_c (the BEM stopped), the overlap is a
+    /// sponge for the SPH: u <- u exp(-sigma(x) dt), sigma = omega w(chi), with omega
+    /// the characteristic wave's and w the relaxation's weight (1 at x_c, 0 at
+    /// x_c + L_o). The waves that would have left the SPH domain through the buffer
+    /// (the packet's long front, back from the end wall from t sqrt(g/H) = 52 on) are
+    /// damped on their way to the wall instead of being sent back whole: the far
+    /// field, which the stopped BEM no longer carries, is taken to absorb them. It
+    /// changes no mass. (Without it, a wall at rest at x_c met them head on: a jet up
+    /// the wall at 1.2 m/s and a particle there failing the density guard at t
+    /// sqrt(g/H) = 57.1, in the packet at H/dx = 25 with the mass correction on.)
+    fn damp_overlap(&mut self) {
+        let Some(sigma) = self.closed_damping else {
+            return;
+        };
+        let (lo, dt) = (self.spec.overlap, self.sph.dt);
+        self.sph
+            .state
+            .u
+            .par_iter_mut()
+            .zip(&self.sph.state.r)
+            .for_each(|(u, r)| {
+                if r.x < lo {
+                    *u *= (-sigma * relaxation_weight(r.x / lo) * dt).exp();
+                }
+            });
     }
 
     /// Puts any particle behind the moving wall's face (local x < X) back to a
@@ -835,7 +947,12 @@ impl Coupled {
         // particles are prescribed.
         let open = self.buffer.is_some();
         // The BEM's flow (brought to rest with the buffer's once the BEM stopped).
-        let flow = BufferFlow::new(&self.window, self.flow_constants, self.ramp);
+        let flow = BufferFlow::new(
+            &self.window,
+            self.flow_constants,
+            self.ramp,
+            self.mass_correction,
+        );
         self.sph
             .state
             .u

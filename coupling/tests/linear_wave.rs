@@ -338,3 +338,81 @@ fn buffer_brought_to_rest_and_closed_when_the_bem_stops() {
         "mass balance up to the stop {bal_at_stop} of {max_in}"
     );
 }
+
+/// The mass correction's law (`coupling.mass_correction_time` = tau): the imbalance
+/// D = (the SPH domain's mass change) - `mass_in` is fed back as the velocity
+/// -D / (rho0 (H + eta) tau) through x_c, so an imbalance decays as exp(-t/tau). Here,
+/// with the wave in the overlap, 10 kg/m (four particles at H/dx = 20, half the
+/// largest inflow of the running test) is added to `mass_in` at t_k, as if the BEM's
+/// flux had brought that much more: the SPH domain must take it in through x_c at that
+/// rate, and stay stable. The decay is measured against the background
+/// D(t_k) (the imbalance the buffer itself makes, up to 0.3 kg/m on this wave).
+#[test]
+fn mass_correction_takes_an_imbalance_in_at_its_rate() {
+    let tau = 0.1;
+    let set = vec![
+        "coupling.boundary=\"buffer\"".to_string(),
+        format!("coupling.mass_correction_time={tau}"),
+    ];
+    let case = Case::parse(CASE, "coupled_linear.toml", &set).expect("parses");
+    case.validate("coupled_linear.toml").expect("valid");
+    let mut c = Coupled::new(&case, None, None).expect("builds");
+    let rho0 = 1000.0;
+    let (t_k, kick) = (5.0, 10.0);
+    let mass0 = c.sph.mass();
+    let imbalance = |c: &Coupled| c.mass_change(&c.sph_field(), mass0) - c.mass_in;
+    while c.t() < t_k {
+        c.step().expect("coupled step");
+    }
+    let before = imbalance(&c);
+    let moved0 = c.mass_corrected;
+    c.mass_in += kick;
+    let t0 = c.t();
+    // The elevation the first step's correction is made with (the BEM's window moves on).
+    let eta = c.window.eta_at(c.spec.x_c, t0);
+    let mut du_first = None;
+    let mut at = [(1.0, 0.0), (2.0, 0.0), (4.0, 0.0)];
+    for (k, d) in at.iter_mut() {
+        while c.t() < t0 + *k * tau {
+            c.step().expect("coupled step");
+            c.sph.check().expect("SPH stays stable");
+            du_first.get_or_insert(c.mass_correction);
+        }
+        // What is left of the kick, as a fraction of it.
+        *d = -(imbalance(&c) - before) / kick;
+    }
+    let du = du_first.expect("stepped");
+    let moved = c.mass_corrected - moved0;
+    let du_law = kick / (rho0 * (1.0 + eta) * tau);
+    eprintln!(
+        "background imbalance {before:.3} kg/m; left of the kick after 1, 2, 4 tau: {:.3} {:.3} {:.3} \
+         (exp: {:.3} {:.3} {:.3}); first correction velocity {du:.4} m/s (law {du_law:.4}); \
+         moved by the correction {moved:.3} kg/m",
+        at[0].1,
+        at[1].1,
+        at[2].1,
+        (-1.0 as Real).exp(),
+        (-2.0 as Real).exp(),
+        (-4.0 as Real).exp()
+    );
+    // The first step's velocity is the law's, D there being the background less the
+    // kick (to rounding).
+    let du_expect = du_law - before / (rho0 * (1.0 + eta) * tau);
+    assert!(
+        (du - du_expect).abs() < 1e-9 * du_law,
+        "first correction velocity {du} against {du_expect}"
+    );
+    // Measured: 0.399, 0.126, 0.016 of the kick left after 1, 2 and 4 tau against
+    // exp(-k) = 0.368, 0.135, 0.018, and 10.19 kg/m moved by the correction. The bound,
+    // 0.1 of the kick, is three times the largest of those differences and about three
+    // times the buffer's own imbalance on this wave (0.3 kg/m); without the correction
+    // all of the kick stays (1.0), and a law off by a factor of 2 in tau leaves 0.61 or
+    // 0.14 after one tau.
+    for (k, left) in at {
+        let expect = (-k as Real).exp();
+        assert!(
+            (left - expect).abs() < 0.1,
+            "after {k} tau, {left} of the kick left (exp(-{k}) = {expect})"
+        );
+    }
+}

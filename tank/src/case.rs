@@ -88,6 +88,14 @@ pub struct CouplingSpec {
     /// How the SPH domain's left end takes the BEM's flow (DESIGN section 6).
     #[serde(default)]
     pub boundary: CouplingBoundary,
+    /// With the buffer, if set (s): the time constant tau of the mass correction. The
+    /// SPH domain's mass change less the mass the BEM's flux brought through x_c, D
+    /// (kg/m), is fed back as a depth-uniform velocity -D / (rho0 (H + eta(x_c)) tau)
+    /// added to the BEM's in the buffer and, with the relaxation weight, in the
+    /// overlap: the SPH then takes in what the BEM's flux says, to within what the
+    /// error grows by over tau (see the coupling crate). Omitted: no correction.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_correction_time: Option<Real>,
 }
 
 /// The SPH domain's left end in a coupled tank.
@@ -950,6 +958,22 @@ impl Case {
                     ));
                 }
             }
+            if let Some(tau) = c.mass_correction_time {
+                if c.boundary != CouplingBoundary::Buffer {
+                    return Err(bad(
+                        "coupling.mass_correction_time",
+                        tau,
+                        "only the buffer (coupling.boundary = \"buffer\") has a mass correction: the moving wall lets in the BEM's flux by construction",
+                    ));
+                }
+                if !tau.is_finite() || tau <= 0.0 {
+                    return Err(bad(
+                        "coupling.mass_correction_time",
+                        tau,
+                        "must be above 0 (s): the time constant over which the SPH domain's mass is brought back to what the BEM's flux brought in",
+                    ));
+                }
+            }
             if let Some(w) = c.wake_elevation {
                 if !w.is_finite() || w <= 0.0 || w >= 0.5 * h {
                     return Err(bad(
@@ -1245,10 +1269,32 @@ interval = 0.1
             ("coupling.x_c=3.01", "coupling.x_c"),
             ("coupling.max_travel=1.5", "coupling.max_travel"),
             ("coupling.sample_levels=2", "coupling.sample_levels"),
+            // The wall (the default here) has no mass correction.
+            (
+                "coupling.mass_correction_time=0.05",
+                "coupling.mass_correction_time",
+            ),
         ] {
             let c = Case::parse(COUPLED, "c.toml", &[set.into()]).expect("parses");
             let e = c.validate("c.toml").expect_err(set);
             assert!(e.to_string().contains(field), "{set}: {e}");
+        }
+        let buffer = |tau: &str| {
+            let set = [
+                "coupling.boundary=\"buffer\"".to_string(),
+                format!("coupling.mass_correction_time={tau}"),
+            ];
+            Case::parse(COUPLED, "c.toml", &set)
+                .expect("parses")
+                .validate("c.toml")
+        };
+        buffer("0.05").expect("the buffer takes a mass correction");
+        for tau in ["0", "-0.1", "nan"] {
+            let e = buffer(tau).expect_err(tau);
+            assert!(
+                e.to_string().contains("coupling.mass_correction_time"),
+                "{tau}: {e}"
+            );
         }
         let e = Case::parse(COUPLED, "c.toml", &["coupling.xc=3".into()]).expect_err("unknown key");
         assert!(e.to_string().contains("xc"), "{e}");
