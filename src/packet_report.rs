@@ -303,7 +303,19 @@ pub fn packet(
                 .get("mass_balance_relative")
                 .and_then(|v| v.as_f64())
             {
-                let _ = writeln!(md, "\nCoupled H/dx = {r}: largest |mass in - SPH mass change| over the largest |mass in| = {:.2}% (the target: 1%).", 100.0 * m);
+                let x = &b.summary.extra;
+                let f = |k: &str| x.get(k).and_then(|v| v.as_f64());
+                let correction = match (
+                    f("mass_correction_time_s"),
+                    f("mass_correction_max_abs_m_s"),
+                    f("mass_corrected_kg_m"),
+                ) {
+                    (Some(tau), Some(du), Some(moved)) => format!(
+                        ", with the mass correction (coupling.mass_correction_time = {tau} s: its velocity at most {du:.4} m/s, {moved:.2} kg/m moved through x_c on top of the BEM's flux)"
+                    ),
+                    _ => ", without a mass correction".to_owned(),
+                };
+                let _ = writeln!(md, "\nCoupled H/dx = {r}: largest |mass in - SPH mass change| over the largest |mass in| = {:.2}% (the target: 1%){correction}.", 100.0 * m);
             }
         }
     }
