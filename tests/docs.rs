@@ -104,6 +104,7 @@ wake_elevation = 0.003
 wall_taper = 0.3
 bem_length = 14.5
 boundary = "buffer"
+mass_correction_time = 0.05
 [output]
 t_end = 1.0
 interval = 0.1
