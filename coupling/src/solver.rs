@@ -543,7 +543,8 @@ impl Coupled {
     /// down linearly, the overlap still relaxed toward it and the mass through x_c its
     /// flux; then a wall at rest at x_c replaces the buffer (a wall closing the buffer
     /// at once, with the flow at full speed, made a particle at the wall fail the
-    /// density guard 0.1 sqrt(H/g) later on the packet at H/dx = 25). An overturning
+    /// density guard 0.1 sqrt(H/g) later on the packet at H/dx = 25), and the overlap
+    /// is from then on a sponge in front of that wall (`damp_overlap`). An overturning
     /// inside [0, x_c + L_o] is an error.
     pub fn step(&mut self) -> Result<(), CouplingError> {
         let eps = 1e-9 * self.sph.dt;
