@@ -122,9 +122,6 @@ pub struct Coupled {
     /// The mass (kg/m) it has moved through x_c so far, rho0 int (H + eta) du dt, on
     /// top of the BEM's flux (not counted in `mass_in`).
     pub mass_corrected: Real,
-    /// Once the buffer was closed by a wall: the peak damping rate (1/s) of the
-    /// overlap's sponge (see `damp_overlap`).
-    pub closed_damping: Option<Real>,
     /// Inflow (m^2) accumulated by each band of the buffer's left edge (see `feed_buffer`).
     inflow: Vec<Real>,
     /// Particles made at the buffer's left edge, not yet in the SPH (local x).
@@ -427,7 +424,6 @@ impl Coupled {
             mass_correction: 0.0,
             mass_correction_max: 0.0,
             mass_corrected: 0.0,
-            closed_damping: None,
             potential0: 0.0,
             flow_constants: FlowConstants {
                 x_c: spec_x_c,
@@ -876,7 +872,6 @@ impl Coupled {
         self.sph.retain(&keep);
         self.closed_base = Some(self.sph.mass() - change);
         self.buffer_log.closed_at = Some(t0);
-        self.closed_damping = Some(0.5 * std::f64::consts::PI / self.stop_time);
     }
 
     /// The mass (kg/m) the BEM's flux carries through x_c over [t0, t1], rho0 int Q dt:
@@ -898,9 +893,11 @@ impl Coupled {
     /// the wall at 1.2 m/s and a particle there failing the density guard at t
     /// sqrt(g/H) = 57.1, in the packet at H/dx = 25 with the mass correction on.)
     fn damp_overlap(&mut self) {
-        let Some(sigma) = self.closed_damping else {
+        if self.buffer_log.closed_at.is_none() {
             return;
-        };
+        }
+        // The characteristic wave's omega: stop_time is its quarter period.
+        let sigma = 0.5 * std::f64::consts::PI / self.stop_time;
         let (lo, dt) = (self.spec.overlap, self.sph.dt);
         self.sph
             .state
