@@ -53,6 +53,7 @@ ramp = 1.0
 resolution = 20
 dt = 0.001
 [bem]
+fine_end = 5.0
 [output]
 t_end = 1.0
 interval = 0.1
@@ -105,6 +106,9 @@ wall_taper = 0.3
 bem_length = 14.5
 boundary = "buffer"
 mass_correction_time = 0.05
+bem_steps_per_period = 30
+bem_coarse_spacing = 0.25
+bem_fine_end = 11.6
 [output]
 t_end = 1.0
 interval = 0.1

@@ -40,9 +40,30 @@ fn main() {
             sim.step_from(&flow).expect("step");
         }
         let per = t0.elapsed().as_secs_f64() / steps as f64;
+        // The coupling's sampling: 22 columns 0.1 H apart, 12 levels from the
+        // bottom to the surface (the top one H/24 below it), at x = 4-6 H.
+        let flow = sim.flow().expect("flow");
+        let pts: Vec<tank::math::Vec2> = (0..22)
+            .flat_map(|i| {
+                let x = 4.0 + 0.1 * i as f64;
+                let eta = sim.eta_at(x);
+                (0..12).map(move |j| {
+                    let s = (j as f64 + 0.5) / 12.0;
+                    tank::math::Vec2::new(x, -1.0 + s * (1.0 + eta))
+                })
+            })
+            .collect();
+        let ti = Instant::now();
+        let reps = 5;
+        for _ in 0..reps {
+            std::hint::black_box(bem::interior::evaluate(&flow, 9.81, &pts));
+        }
+        let per_point = ti.elapsed().as_secs_f64() / (reps * pts.len()) as f64;
         println!(
-            "nodes {nodes:5}: {per:.4} s per step (first stage incl. phi_t: {:.4} s), threads {}",
+            "nodes {nodes:5}: {per:.4} s per step (first stage incl. phi_t: {:.4} s), interior evaluation {:.1} us per point ({} points), threads {}",
             t_solve / steps as f64,
+            per_point * 1e6,
+            pts.len(),
             rayon::current_num_threads()
         );
     }

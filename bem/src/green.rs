@@ -123,6 +123,247 @@ fn adaptive(
     }
 }
 
+/// Highest power of the far-field series (`panel_integrals`): enough for
+/// |zeta| = 1/4, the nearest panel it is used for, to 1e-12.
+const SERIES_MAX: usize = 24;
+
+/// log2 of the relative truncation error the far-field series is cut at (1e-12).
+const LOG2_SERIES_TOL: Real = -39.863_137_138_648_35;
+
+/// The number of terms K for |zeta|^2 < 2^-n and the series' first power `extra`
+/// (the row): the least even K with |zeta|^(K + 1 - extra) < 1e-12, i.e. K + 1 -
+/// extra >= 2 log2(tol) / log2 |zeta|^2, at most SERIES_MAX.
+const SERIES_TERMS: [[usize; 64]; 3] = series_terms();
+
+const fn series_terms() -> [[usize; 64]; 3] {
+    let mut t = [[SERIES_MAX; 64]; 3];
+    let mut extra = 0;
+    while extra < 3 {
+        let mut n = 1;
+        while n < 64 {
+            // K + 1 - extra >= -2 log2(tol) / n.
+            let need = -2.0 * LOG2_SERIES_TOL / n as Real;
+            let mut k = 2;
+            while k < SERIES_MAX && ((k + 1 - extra) as Real) < need {
+                k += 2;
+            }
+            t[extra][n] = k;
+            n += 1;
+        }
+        extra += 1;
+    }
+    t
+}
+
+/// The series is used when the point is at least this many element lengths
+/// from the element's midpoint (|zeta| <= 1/4).
+const SERIES_MIN_DISTANCE: Real = 2.0;
+
+/// 1/(k (k + 2)) for odd k, 1/(k (k + 1)) for even k (the single layer's series).
+const SERIES_G: [Real; SERIES_MAX + 1] = series_g();
+/// 1/k for odd k, 1/(k + 1) for even k (the double layer's and grad G's series).
+const SERIES_H: [Real; SERIES_MAX + 1] = series_h();
+/// (k - 1)/k for odd k, 1 for even k (grad dG/dn's series).
+const SERIES_U: [Real; SERIES_MAX + 1] = series_u();
+
+const fn series_g() -> [Real; SERIES_MAX + 1] {
+    let mut c = [0.0; SERIES_MAX + 1];
+    let mut k = 1;
+    while k <= SERIES_MAX {
+        let kr = k as Real;
+        c[k] = if k % 2 == 1 {
+            1.0 / (kr * (kr + 2.0))
+        } else {
+            1.0 / (kr * (kr + 1.0))
+        };
+        k += 1;
+    }
+    c
+}
+
+const fn series_h() -> [Real; SERIES_MAX + 1] {
+    let mut c = [0.0; SERIES_MAX + 1];
+    let mut k = 1;
+    while k <= SERIES_MAX {
+        let kr = k as Real;
+        c[k] = if k % 2 == 1 {
+            1.0 / kr
+        } else {
+            1.0 / (kr + 1.0)
+        };
+        k += 1;
+    }
+    c
+}
+
+const fn series_u() -> [Real; SERIES_MAX + 1] {
+    let mut c = [0.0; SERIES_MAX + 1];
+    let mut k = 1;
+    while k <= SERIES_MAX {
+        let kr = k as Real;
+        c[k] = if k % 2 == 1 { (kr - 1.0) / kr } else { 1.0 };
+        k += 1;
+    }
+    c
+}
+
+/// A straight element with the quantities its far-field series needs, computed
+/// once per geometry instead of once per collocation point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Panel {
+    /// Start point.
+    pub a: Vec2,
+    /// End point.
+    pub b: Vec2,
+    mid: Vec2,
+    /// Unit tangent, a to b.
+    tau: Vec2,
+    len: Real,
+    /// ln(len / 2).
+    ln_half: Real,
+}
+
+impl Panel {
+    /// The element from a to b.
+    pub fn new(a: Vec2, b: Vec2) -> Self {
+        let len = (b - a).norm();
+        Self {
+            a,
+            b,
+            mid: 0.5 * (a + b),
+            tau: (b - a) / len,
+            len,
+            ln_half: (0.5 * len).ln(),
+        }
+    }
+
+    /// zeta = tau L / (2 w) (complex, w = mid - x), ln|w| and the number of terms
+    /// K, or None if x is too close for the series. The terms left out are below
+    /// 1e-12 of the leading one: |zeta|^(K + 1 - extra) < 1e-12, with `extra` the
+    /// power the slowest series starts at (1 for dG/dn, 2 for grad dG/dn, whose
+    /// coefficients do not fall either).
+    #[inline]
+    fn zeta(&self, x: Vec2, extra: usize) -> Option<(Vec2, Real, usize)> {
+        let w = self.mid - x;
+        let w2 = w.norm_squared();
+        let d = SERIES_MIN_DISTANCE * self.len;
+        // Strictly beyond: |zeta|^2 < 1/16, so n >= 4 below and K <= 22.
+        if w2 <= d * d {
+            return None;
+        }
+        let ln_w = 0.5 * w2.ln();
+        // tau conj(w) L / (2 |w|^2).
+        let s = 0.5 * self.len / w2;
+        let z = Vec2::new(
+            s * (self.tau.x * w.x + self.tau.y * w.y),
+            s * (self.tau.y * w.x - self.tau.x * w.y),
+        );
+        // |zeta|^2 = 2^e m, m in [1, 2): e + 1 >= log2 |zeta|^2, so the table's
+        // K for n = -(e + 1) is at least the K asked for (no division here: it was
+        // a sixth of the assembly's time).
+        let zeta2 = s * 0.5 * self.len;
+        let e = ((zeta2.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+        let n = (-(e + 1)).clamp(1, 63) as usize;
+        let k = SERIES_TERMS[extra.min(2)][n];
+        Some((z, ln_w, k))
+    }
+}
+
+/// Complex product of (re, im) pairs.
+#[inline]
+fn cmul(a: Vec2, b: Vec2) -> Vec2 {
+    Vec2::new(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x)
+}
+
+/// `element_integrals` for a panel: far from it (at least two lengths from its
+/// midpoint), the exact series of the integrals in zeta = tau L / (2 (y_m - x))
+/// (complex notation, y_m the midpoint, tau the unit tangent): with y - x =
+/// w (1 + u zeta), u in [-1, 1],
+///   ln|y - x| = ln|w| + Re sum_k (-1)^(k-1) (u zeta)^k / k,
+///   dG/dn = -Re(n / (y - x)) / (2 pi), n = -i tau, so n / w = -2 i zeta / L,
+/// integrated term by term against N_0 = (1 - u)/2 and N_1 = (1 + u)/2:
+///   g_0,1 = -(L / 4 pi) (ln|w| + A_e -+ A_o), A_e = -sum_even Re zeta^k / (k (k + 1)),
+///           A_o = sum_odd Re zeta^k / (k (k + 2)),
+///   h_0,1 = -(B_o +- B_e) / (2 pi), B_o = sum_odd Im zeta^k / k,
+///           B_e = sum_even Im zeta^k / (k + 1),
+/// cut where |zeta|^K < 1e-12 (one logarithm instead of two to sixteen
+/// Gauss points). Nearer, the adaptive Gauss rule of `element_integrals`.
+pub fn panel_integrals(x: Vec2, p: &Panel) -> ElementIntegrals {
+    let Some((z, ln_w, k)) = p.zeta(x, 1) else {
+        return element_integrals(x, p.a, p.b);
+    };
+    let (mut ae, mut ao, mut be, mut bo) = (0.0, 0.0, 0.0, 0.0);
+    // The odd and the even powers as two chains in zeta^2 (half the latency of one
+    // chain in zeta, which bounded the loop).
+    let z2 = cmul(z, z);
+    let (mut zo, mut ze) = (z, z2);
+    for j in (1..k).step_by(2) {
+        ao += SERIES_G[j] * zo.x;
+        bo += SERIES_H[j] * zo.y;
+        ae -= SERIES_G[j + 1] * ze.x;
+        be += SERIES_H[j + 1] * ze.y;
+        zo = cmul(zo, z2);
+        ze = cmul(ze, z2);
+    }
+    let c = p.len * 0.5 * INV_2PI;
+    ElementIntegrals {
+        g0: -c * (ln_w + ae - ao),
+        g1: -c * (ln_w + ae + ao),
+        h0: -(bo + be) * INV_2PI,
+        h1: -(bo - be) * INV_2PI,
+    }
+}
+
+/// `gradient_integrals` for a panel, by the series of `panel_integrals` far from
+/// it; with P = zeta T and Q = zeta^2 U the series of the gradients,
+///   grad G:     int grad_x G N_0,1 ds = tau conj(P_0,1) / (2 pi),
+///               P_0,1 = sum_odd zeta^k / k +- sum_even zeta^k / (k + 1),
+///   grad dG/dn: int grad_x dG/dn N_0,1 ds = -i tau conj(Q_0,1) / (pi L),
+///               Q_0,1 = sum_even zeta^k +- sum_odd (k - 1) zeta^k / k
+/// (from grad_x G = conj(1 / (y - x)) / (2 pi) and grad_x dG/dn =
+/// -conj(n / (y - x)^2) / (2 pi) as complex numbers).
+pub fn panel_gradient_integrals(x: Vec2, p: &Panel) -> GradientIntegrals {
+    let Some((z, ln_w, k)) = p.zeta(x, 2) else {
+        return gradient_integrals(x, p.a, p.b);
+    };
+    let (mut ae, mut ao) = (0.0, 0.0);
+    let (mut pe, mut po) = (Vec2::zeros(), Vec2::zeros());
+    let (mut ue, mut uo) = (Vec2::zeros(), Vec2::zeros());
+    let z2 = cmul(z, z);
+    let (mut zo, mut ze) = (z, z2);
+    for j in (1..k).step_by(2) {
+        ao += SERIES_G[j] * zo.x;
+        po += SERIES_H[j] * zo;
+        uo += SERIES_U[j] * zo;
+        ae -= SERIES_G[j + 1] * ze.x;
+        pe += SERIES_H[j + 1] * ze;
+        ue += SERIES_U[j + 1] * ze;
+        zo = cmul(zo, z2);
+        ze = cmul(ze, z2);
+    }
+    let c = p.len * 0.5 * INV_2PI;
+    let (p0, p1) = (po + pe, po - pe);
+    let (q0, q1) = (ue + uo, ue - uo);
+    let conj = |v: Vec2| Vec2::new(v.x, -v.y);
+    // -i tau conj(Q) / (pi L): -i (a + i b) = b - i a.
+    let hg = |q: Vec2| {
+        let t = cmul(p.tau, conj(q));
+        Vec2::new(t.y, -t.x) * (2.0 * INV_2PI / p.len)
+    };
+    GradientIntegrals {
+        gg0: cmul(p.tau, conj(p0)) * INV_2PI,
+        gg1: cmul(p.tau, conj(p1)) * INV_2PI,
+        hg0: hg(q0),
+        hg1: hg(q1),
+        values: ElementIntegrals {
+            g0: -c * (ln_w + ae - ao),
+            g1: -c * (ln_w + ae + ao),
+            h0: -p0.y * INV_2PI,
+            h1: -p1.y * INV_2PI,
+        },
+    }
+}
+
 /// Analytic integrals when the collocation point is the element's start (`at_start`)
 /// or end: int_0^L -ln(s)/(2 pi) (1 - s/L) ds = -(L/2pi)(ln L/2 - 3/4) and
 /// int_0^L -ln(s)/(2 pi) s/L ds = -(L/2pi)(ln L/2 - 1/4); dG/dn = 0 on the element's line.
@@ -237,6 +478,105 @@ mod tests {
         let x = b + 1e-9 * (b - a);
         let q = element_integrals(x, a, b);
         assert!((q.g0 - e.g0).abs() < 1e-7 && (q.g1 - e.g1).abs() < 1e-7);
+    }
+
+    /// Reference integrals by brute force: 400 pieces of 8-point Gauss, each piece
+    /// at least 600 of its lengths from the point, so exact to rounding.
+    fn reference(x: Vec2, a: Vec2, b: Vec2) -> GradientIntegrals {
+        let n = element_normal(a, b);
+        let mut out = GradientIntegrals {
+            gg0: Vec2::zeros(),
+            gg1: Vec2::zeros(),
+            hg0: Vec2::zeros(),
+            hg1: Vec2::zeros(),
+            values: ElementIntegrals::default(),
+        };
+        let pieces = 400;
+        for i in 0..pieces {
+            let (xi0, xi1) = (i as Real / pieces as Real, (i + 1) as Real / pieces as Real);
+            let half = 0.5 * (xi1 - xi0);
+            let mid = 0.5 * (xi1 + xi0);
+            let l = (b - a).norm();
+            for &(s, w) in &GL8 {
+                let xi = mid + half * s;
+                let r = a + xi * (b - a) - x;
+                let r2 = r.norm_squared();
+                let rn = r.dot(&n);
+                let wj = w * half * l;
+                let (w0, w1) = (wj * (1.0 - xi), wj * xi);
+                let g = -0.5 * r2.ln() * INV_2PI;
+                let h = -rn / r2 * INV_2PI;
+                let gg = r / r2 * INV_2PI;
+                let hg = (n / r2 - 2.0 * rn * r / (r2 * r2)) * INV_2PI;
+                out.values.g0 += w0 * g;
+                out.values.g1 += w1 * g;
+                out.values.h0 += w0 * h;
+                out.values.h1 += w1 * h;
+                out.gg0 += w0 * gg;
+                out.gg1 += w1 * gg;
+                out.hg0 += w0 * hg;
+                out.hg1 += w1 * hg;
+            }
+        }
+        out
+    }
+
+    /// The far-field series against brute-force quadrature, from two element lengths
+    /// (the nearest it is used at) to a thousand, all around the element: within
+    /// 1e-11 of each integral's own scale (L/4pi (1 + |ln r|) for G, L/(4 pi r) for
+    /// dG/dn and grad G, L/(4 pi r^2) for grad dG/dn).
+    #[test]
+    fn far_field_series_matches_brute_force_quadrature() {
+        // The term table never asks for more than the series has at |zeta| < 1/4.
+        assert!(SERIES_TERMS
+            .iter()
+            .all(|t| t[4..].iter().all(|&k| k < SERIES_MAX)));
+        let (a, b) = (Vec2::new(0.3, -0.2), Vec2::new(0.37, -0.17));
+        let l = (b - a).norm();
+        let p = Panel::new(a, b);
+        let mid = 0.5 * (a + b);
+        let mut worst: Real = 0.0;
+        let mut used = 0;
+        for &dist in &[2.001, 2.2, 2.5, 3.0, 4.0, 7.0, 12.0, 30.0, 100.0, 1000.0] {
+            for j in 0..16 {
+                let th = 0.1 + j as Real * PI / 8.0;
+                let x = mid + dist * l * Vec2::new(th.cos(), th.sin());
+                assert!(p.zeta(x, 0).is_some() && p.zeta(x, 2).is_some());
+                used += 1;
+                let r = (mid - x).norm();
+                let reference = reference(x, a, b);
+                let v = panel_integrals(x, &p);
+                let gr = panel_gradient_integrals(x, &p);
+                let sg = l / (4.0 * PI) * (1.0 + r.ln().abs());
+                let sh = l / (4.0 * PI * r);
+                let shg = sh / r;
+                let e = [
+                    (v.g0 - reference.values.g0).abs() / sg,
+                    (v.g1 - reference.values.g1).abs() / sg,
+                    (v.h0 - reference.values.h0).abs() / sh,
+                    (v.h1 - reference.values.h1).abs() / sh,
+                    (gr.values.g0 - reference.values.g0).abs() / sg,
+                    (gr.values.g1 - reference.values.g1).abs() / sg,
+                    (gr.values.h0 - reference.values.h0).abs() / sh,
+                    (gr.values.h1 - reference.values.h1).abs() / sh,
+                    (gr.gg0 - reference.gg0).norm() / sh,
+                    (gr.gg1 - reference.gg1).norm() / sh,
+                    (gr.hg0 - reference.hg0).norm() / shg,
+                    (gr.hg1 - reference.hg1).norm() / shg,
+                ];
+                for (i, &ei) in e.iter().enumerate() {
+                    assert!(
+                        ei < 1e-11,
+                        "r/L = {dist}, theta = {th:.2}: term {i} off by {ei:.2e}"
+                    );
+                    worst = worst.max(ei);
+                }
+            }
+        }
+        assert_eq!(used, 160);
+        eprintln!("far-field series: worst relative error {worst:.2e}");
+        // Nearer than two lengths the adaptive rule is used.
+        assert!(p.zeta(mid + 1.9 * l * Vec2::new(0.0, 1.0), 0).is_none());
     }
 
     /// The double layer of a closed polygon seen from inside is -1 (Gauss's theorem).

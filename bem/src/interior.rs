@@ -14,7 +14,7 @@
 use rayon::prelude::*;
 use tank::math::{Mat2, Real, Vec2};
 
-use crate::green::gradient_integrals;
+use crate::green::{panel_gradient_integrals, Panel};
 use crate::stepping::Flow;
 
 /// The flow at an interior point.
@@ -30,14 +30,29 @@ pub struct PointValue {
 
 /// Evaluates the flow at interior points (in parallel over the points).
 pub fn evaluate(flow: &Flow, g: Real, points: &[Vec2]) -> Vec<PointValue> {
+    let panels = panels(flow);
     points
         .par_iter()
-        .map(|&x| evaluate_one(flow, g, x))
+        .map(|&x| evaluate_at(flow, &panels, g, x))
         .collect()
 }
 
 /// Evaluates the flow at one interior point.
 pub fn evaluate_one(flow: &Flow, g: Real, x: Vec2) -> PointValue {
+    evaluate_at(flow, &panels(flow), g, x)
+}
+
+fn panels(flow: &Flow) -> Vec<Panel> {
+    let b = &flow.boundary;
+    (0..b.len())
+        .map(|e| {
+            let (pa, pb) = b.element(e);
+            Panel::new(pa, pb)
+        })
+        .collect()
+}
+
+fn evaluate_at(flow: &Flow, panels: &[Panel], g: Real, x: Vec2) -> PointValue {
     let b = &flow.boundary;
     let f = &flow.field;
     let m = b.len();
@@ -64,11 +79,11 @@ pub fn evaluate_one(flow: &Flow, g: Real, x: Vec2) -> PointValue {
     let mut phi = quad(x);
     let mut vel = quad_grad(x);
     let mut phit = pt0;
-    for e in 0..m {
+    for (e, panel) in panels.iter().enumerate().take(m) {
         let (i0, i1) = b.element_points(e);
-        let (pa, pb) = b.element(e);
+        let (pa, pb) = (panel.a, panel.b);
         let n = b.normal(e);
-        let r = gradient_integrals(x, pa, pb);
+        let r = panel_gradient_integrals(x, panel);
         let (dq0, dq1) = (
             f.q[e][0] - quad_grad(pa).dot(&n),
             f.q[e][1] - quad_grad(pb).dot(&n),

@@ -8,7 +8,7 @@ use faer::Mat;
 use rayon::prelude::*;
 use tank::math::{Real, Vec2};
 
-use crate::green::{element_integrals, singular_integrals};
+use crate::green::{panel_integrals, singular_integrals, Panel};
 use crate::mesh::{Boundary, Side};
 use crate::BemError;
 
@@ -51,23 +51,24 @@ impl System {
     /// Assembles and factorizes, in parallel over rows or serially (the serial twin).
     pub fn assemble(b: &Boundary, parallel: bool) -> Self {
         let m = b.len();
-        let elems: Vec<(usize, usize, Vec2, Vec2)> = (0..m)
+        let elems: Vec<(usize, usize, Panel)> = (0..m)
             .map(|e| {
                 let (i0, i1) = b.element_points(e);
-                (i0, i1, b.points[i0], b.points[i1])
+                (i0, i1, Panel::new(b.points[i0], b.points[i1]))
             })
             .collect();
         let mut h = vec![0.0; m * m];
         let mut g = vec![0.0; m * 2 * m];
         let row = |i: usize, hrow: &mut [Real], grow: &mut [Real]| {
             let x = b.points[i];
-            for (e, &(i0, i1, pa, pb)) in elems.iter().enumerate() {
+            for (e, (i0, i1, panel)) in elems.iter().enumerate() {
+                let (i0, i1) = (*i0, *i1);
                 let r = if i0 == i {
-                    singular_integrals(pa, pb, true)
+                    singular_integrals(panel.a, panel.b, true)
                 } else if i1 == i {
-                    singular_integrals(pa, pb, false)
+                    singular_integrals(panel.a, panel.b, false)
                 } else {
-                    element_integrals(x, pa, pb)
+                    panel_integrals(x, panel)
                 };
                 hrow[i0] += r.h0;
                 hrow[i1] += r.h1;

@@ -66,12 +66,14 @@ pub struct FrontGrading {
     pub margin: Real,
     /// Bottom element length over the free-surface one.
     pub bottom_factor: Real,
+    /// A fixed end of the fine region (`bem.fine_end`), instead of speed t + margin.
+    pub fixed_end: Option<Real>,
 }
 
 impl FrontGrading {
     /// End of the fine region at time t (m).
     pub fn fine_end(&self, t: Real) -> Real {
-        self.speed * t + self.margin
+        self.fixed_end.unwrap_or(self.speed * t + self.margin)
     }
     /// The free-surface grading at time t.
     pub fn surface(&self, t: Real) -> Grading {
@@ -124,6 +126,7 @@ impl Simulation {
                 speed,
                 margin: params.front_margin * lambda,
                 bottom_factor: params.bottom_coarsening,
+                fixed_end: params.fine_end,
             }
         });
         let (nfs, dxs) = match &front {

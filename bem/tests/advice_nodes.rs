@@ -35,3 +35,33 @@ fn adviser_counts_the_graded_mesh_with_a_coarse_bottom() {
         0.05,
     );
 }
+
+/// A fixed end of the fine spacing (`bem.fine_end`, as the coupled run's BEM takes
+/// it from `coupling.bem_fine_end`): fine to 6 H, graded beyond, in both counts.
+#[test]
+fn adviser_counts_the_mesh_with_a_fixed_fine_end() {
+    compare(
+        "nodes_per_wavelength = 30\nbottom_coarsening = 4.0\ncoarse_spacing = 0.25\nfine_end = 6.0",
+        0.05,
+    );
+    // And the fine end does move the mesh: the front's fine region ends at 3 H at
+    // t = 0 (front_margin = 3 wavelengths of 1 H), the fixed one at 6 H.
+    let front = bem::Simulation::new(
+        &case("nodes_per_wavelength = 30\nbottom_coarsening = 4.0\ncoarse_spacing = 0.25"),
+        None,
+    )
+    .expect("mesh")
+    .model_nodes();
+    let fixed = bem::Simulation::new(
+        &case("nodes_per_wavelength = 30\nbottom_coarsening = 4.0\ncoarse_spacing = 0.25\nfine_end = 6.0"),
+        None,
+    )
+    .expect("mesh")
+    .model_nodes();
+    // 3 H more of fine spacing (90 elements of H/30) in place of about 35 graded
+    // ones on the surface, and a few more on the bottom: at least 40 more nodes.
+    assert!(
+        fixed >= front + 40,
+        "fixed fine end {fixed} nodes, front {front}"
+    );
+}

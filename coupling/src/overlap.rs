@@ -22,6 +22,42 @@ pub fn relaxation_weight(chi: Real) -> Real {
     1.0 - (c.powf(3.5).exp() - 1.0) / (std::f64::consts::E - 1.0)
 }
 
+/// The four columns around x and their cubic Lagrange weights (x clamped to the
+/// columns; the stencil shifted inward at the ends). Cubic, not linear: the
+/// moving wall follows the depth-averaged velocity between columns, and a linear
+/// interpolation of a wave of k dx_s = 0.35 (the packet's shortest component on
+/// columns 0.1 H apart) is off by (k dx_s)^2/8 = 1.5% of its amplitude between
+/// them, a drift of the wall against the flux through x_c that the mass balance
+/// reads (1-2% before 2026-12-14); the cubic's error is (k dx_s)^4 3/128 = 3.5e-4.
+fn stencil(xs: &[Real], x: Real) -> (usize, [Real; 4]) {
+    let n = xs.len();
+    let dx = xs[1] - xs[0];
+    let f = ((x - xs[0]) / dx).clamp(0.0, (n - 1) as Real);
+    if n < 4 {
+        let i = (f.floor() as usize).min(n - 2);
+        let w = f - i as Real;
+        return (i, [1.0 - w, w, 0.0, 0.0]);
+    }
+    let b = (f.floor() as usize).clamp(1, n - 3);
+    let w = f - b as Real;
+    (
+        b - 1,
+        [
+            -w * (w - 1.0) * (w - 2.0) / 6.0,
+            (w + 1.0) * (w - 1.0) * (w - 2.0) / 2.0,
+            -(w + 1.0) * w * (w - 2.0) / 2.0,
+            (w + 1.0) * w * (w - 1.0) / 6.0,
+        ],
+    )
+}
+
+/// The columns of `xs` the interpolation at x reads (the stencil of
+/// [`Slice::eta_at`], [`Slice::flux_at`] and the others).
+pub fn columns_at(xs: &[Real], x: Real) -> std::ops::Range<usize> {
+    let (i, _) = stencil(xs, x);
+    i..(i + 4).min(xs.len())
+}
+
 /// The BEM flow on the sampling columns at one time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Slice {
@@ -95,33 +131,8 @@ impl Slice {
         self
     }
 
-    /// The four columns around x and their cubic Lagrange weights (x clamped to the
-    /// columns; the stencil shifted inward at the ends). Cubic, not linear: the
-    /// moving wall follows the depth-averaged velocity between columns, and a linear
-    /// interpolation of a wave of k dx_s = 0.35 (the packet's shortest component on
-    /// columns 0.1 H apart) is off by (k dx_s)^2/8 = 1.5% of its amplitude between
-    /// them, a drift of the wall against the flux through x_c that the mass balance
-    /// reads (1-2% before 2026-12-14); the cubic's error is (k dx_s)^4 3/128 = 3.5e-4.
     fn stencil(&self, x: Real) -> (usize, [Real; 4]) {
-        let n = self.xs.len();
-        let dx = self.xs[1] - self.xs[0];
-        let f = ((x - self.xs[0]) / dx).clamp(0.0, (n - 1) as Real);
-        if n < 4 {
-            let i = (f.floor() as usize).min(n - 2);
-            let w = f - i as Real;
-            return (i, [1.0 - w, w, 0.0, 0.0]);
-        }
-        let b = (f.floor() as usize).clamp(1, n - 3);
-        let w = f - b as Real;
-        (
-            b - 1,
-            [
-                -w * (w - 1.0) * (w - 2.0) / 6.0,
-                (w + 1.0) * (w - 1.0) * (w - 2.0) / 2.0,
-                -(w + 1.0) * w * (w - 2.0) / 2.0,
-                (w + 1.0) * w * (w - 1.0) / 6.0,
-            ],
-        )
+        stencil(&self.xs, x)
     }
 
     /// sum_k l_k f(i + k) over the stencil of x (the zero weights of the linear

@@ -204,6 +204,7 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     put("bem_resolution", c.bem.resolution.into());
     put("bem_steps", c.bem.steps.into());
     put("bem_dt", c.bem.dt.into());
+    put("bem_dt_rule", c.bem.dt_rule.clone().into());
     put("bem_wall_time", c.bem_time.into());
     put("sph_wall_time", c.sph_time.into());
     put("mass_in_max_abs_kg_m", max_in.into());

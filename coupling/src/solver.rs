@@ -69,7 +69,7 @@ use sph::ghosts::{BodyMotion, MovingCorner, PistonTrack};
 use sph::probes::ProbeField;
 use sph::solver::{Paddle, Prescribed};
 
-use crate::overlap::{relaxation_weight, Slice, TimeWindow};
+use crate::overlap::{columns_at, relaxation_weight, Slice, TimeWindow};
 use crate::CouplingError;
 
 /// A running coupled simulation.
@@ -243,10 +243,7 @@ pub fn bem_case(case: &Case, c: &CouplingSpec) -> Case {
     let mut b = case.clone();
     let len = c.bem_domain_length();
     b.tank.length = len;
-    let mut p = b.bem.clone().unwrap_or_default();
-    p.beach_length = c.beach_length;
-    p.beach_strength = c.beach_strength;
-    b.bem = Some(p);
+    b.bem = Some(c.bem_params(b.bem.clone().unwrap_or_default()));
     b.output.probes.retain(|p| p.x < len);
     b.coupling = None;
     b
@@ -433,7 +430,7 @@ impl Coupled {
             },
             depth: h,
         };
-        let s0 = c.sample();
+        let s0 = c.sample(c.column_eta(), !asleep);
         c.window.b = s0;
         c.area0 = c.area(&c.sph_field());
         c.potential0 = c.sph.energies_right_of(0.0).1;
@@ -441,15 +438,54 @@ impl Coupled {
         Ok(c)
     }
 
-    /// The BEM flow on the columns at the BEM's current time.
-    fn sample(&self) -> Slice {
+    /// The BEM's elevation on the columns at its current time.
+    fn column_eta(&self) -> Vec<Real> {
+        self.columns.iter().map(|&x| self.bem.eta_at(x)).collect()
+    }
+
+    /// The BEM flow on the columns at the BEM's current time: in full, or (while the
+    /// SPH sleeps, `full` false) only on the columns the flux through x_c reads.
+    fn sample(&self, eta: Vec<Real>, full: bool) -> Slice {
+        let only = (!full).then(|| columns_at(&self.columns, self.spec.x_c));
+        self.sample_flow(&self.flow, eta, only)
+    }
+
+    /// The flow `flow` on the columns with elevations `eta`, by the interior
+    /// evaluation of its boundary integral at every level; with `only`, on those
+    /// columns alone, the others left as still water (u = 0, p = -g y). That is
+    /// what a sleeping SPH needs: it reads only the flux through x_c
+    /// (`mass_while_asleep`), and the interior evaluation on all the columns (264
+    /// points in the packet) costs about as much as a BEM step.
+    fn sample_flow(
+        &self,
+        flow: &Flow,
+        eta: Vec<Real>,
+        only: Option<std::ops::Range<usize>>,
+    ) -> Slice {
         let levels = self.spec.sample_levels;
-        let eta: Vec<Real> = self.columns.iter().map(|&x| self.bem.eta_at(x)).collect();
+        let g = self.flow_constants.g;
         let pts = Slice::points(&self.columns, &eta, levels, self.depth);
-        let v = bem::interior::evaluate(&self.flow, self.flow_constants.g, &pts);
-        let u = v.iter().map(|v| v.velocity).collect();
-        let p = v.iter().map(|v| v.pressure).collect();
-        Slice::new(self.bem.t, self.columns.clone(), eta, levels, self.depth, u).with_pressure(p)
+        let (u, p) = match only {
+            None => {
+                let v = bem::interior::evaluate(flow, g, &pts);
+                (
+                    v.iter().map(|v| v.velocity).collect(),
+                    v.iter().map(|v| v.pressure).collect(),
+                )
+            }
+            Some(cols) => {
+                let mut u = vec![Vec2::zeros(); pts.len()];
+                let mut p: Vec<Real> = pts.iter().map(|q| -g * q.y).collect();
+                let range = cols.start * levels..cols.end * levels;
+                let v = bem::interior::evaluate(flow, g, &pts[range.clone()]);
+                for (k, v) in range.zip(v) {
+                    u[k] = v.velocity;
+                    p[k] = v.pressure;
+                }
+                (u, p)
+            }
+        };
+        Slice::new(flow.t, self.columns.clone(), eta, levels, self.depth, u).with_pressure(p)
     }
 
     /// Takes one BEM step, samples the new level and sets the wall's law up to it.
@@ -464,19 +500,27 @@ impl Coupled {
                 t: self.bem.t,
             });
         }
-        self.flow = self.bem.flow()?;
-        let next = self.sample();
+        let prev_flow = std::mem::replace(&mut self.flow, self.bem.flow()?);
+        let eta = self.column_eta();
+        let thr = self.spec.wake_elevation.unwrap_or(0.0);
+        let asleep = self.woke_at.is_none() && eta.iter().all(|e| e.abs() <= thr);
+        let next = self.sample(eta, !asleep);
         let prev = std::mem::replace(&mut self.window.b, next);
         self.window.a = prev;
+        if self.woke_at.is_none() && !asleep {
+            // Waking: the SPH takes the flow from t_n on, whose slice was sampled for
+            // a sleeping SPH; it is sampled again in full from that flow.
+            let eta = self.window.a.eta.clone();
+            self.window.a = self.sample_flow(&prev_flow, eta, None);
+        }
         if self.woke_at.is_none() {
-            let thr = self.spec.wake_elevation.unwrap_or(0.0);
             let top = self
                 .window
                 .b
                 .eta
                 .iter()
                 .fold(0.0 as Real, |m, e| m.max(e.abs()));
-            if top > thr {
+            if !asleep {
                 // The level that crossed the threshold is the first the wall follows:
                 // from rest at t_n (the SPH is within one of its steps of t_n).
                 self.woke_at = Some(self.sph.t);

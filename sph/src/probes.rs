@@ -27,6 +27,8 @@ pub struct ProbeField<'a> {
     bin: Real,
     x0: Real,
     top: Vec<Real>,
+    /// The lowest particle's height: below it a probe line has no surface.
+    ylow: Real,
     mirrors: Vec<MirrorLine>,
 }
 
@@ -64,6 +66,7 @@ impl<'a> ProbeField<'a> {
                 *t = t.max(p.y);
             }
         }
+        let ylow = r.iter().map(|p| p.y).fold(Real::INFINITY, Real::min);
         Self {
             grid,
             r,
@@ -73,6 +76,7 @@ impl<'a> ProbeField<'a> {
             bin,
             x0,
             top,
+            ylow,
             mirrors: Vec::new(),
         }
     }
@@ -122,7 +126,7 @@ impl<'a> ProbeField<'a> {
         }
         let step = 0.25 * self.dx;
         let mut hi = ymax + self.kernel.support;
-        let ylow = self.r.iter().map(|p| p.y).fold(Real::INFINITY, Real::min);
+        let ylow = self.ylow;
         let mut lo = hi - step;
         loop {
             if self.fill(Vec2::new(x, lo)) >= 0.5 {

@@ -487,9 +487,7 @@ pub fn advise(case: &Case, solver: Solver, costs: Option<&Costs>) -> Advice {
             s.tank.length -= c.x_c;
             let mut b = case.clone();
             b.tank.length = c.bem_domain_length();
-            let mut bp = b.bem.clone().unwrap_or_default();
-            bp.beach_length = c.beach_length;
-            b.bem = Some(bp);
+            b.bem = Some(c.bem_params(b.bem.clone().unwrap_or_default()));
             let sq = s.sph.as_ref().map(|p| sph_quantities(&s, p, wave.as_ref()));
             let bq = bem_quantities(&b, wave.as_ref());
             cost_estimate(solver, sq.as_ref(), bq.as_ref(), costs)
@@ -742,7 +740,9 @@ fn bem_quantities(case: &Case, wave: Option<&WaveQuantities>) -> Option<BemQuant
             } else {
                 w.group_velocity
             };
-            let fine_end = speed * case.output.t_end + params.front_margin * w.wavelength;
+            let fine_end = params
+                .fine_end
+                .unwrap_or(speed * case.output.t_end + params.front_margin * w.wavelength);
             let g = params.spacing_growth;
             let coarse = params.coarse_spacing;
             let bottom_at_end =

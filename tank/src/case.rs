@@ -96,6 +96,22 @@ pub struct CouplingSpec {
     /// error grows by over tau (see the coupling crate). Omitted: no correction.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass_correction_time: Option<Real>,
+    /// Time steps per characteristic period of the coupled run's BEM; by default
+    /// `bem.steps_per_period` (the BEM alone's). The coupled run's BEM only has to
+    /// carry the waves to the overlap well within the SPH's own error, and it takes
+    /// a time step that is rounded to land on the output times like the BEM alone's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bem_steps_per_period: Option<Real>,
+    /// If set (m): the coupled run's BEM has this free-surface element length in its
+    /// beach, its spacing fine (the BEM alone's) up to `bem_fine_end` and growing by
+    /// `bem.spacing_growth` per element beyond. Beyond the overlap its BEM is only a
+    /// sponge. Omitted: the BEM alone's spacing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bem_coarse_spacing: Option<Real>,
+    /// With `bem_coarse_spacing`: where the coupled run's BEM spacing starts to grow
+    /// (m); by default x_c + overlap. At least x_c + overlap.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bem_fine_end: Option<Real>,
 }
 
 /// The SPH domain's left end in a coupled tank.
@@ -129,6 +145,21 @@ impl CouplingSpec {
     pub fn bem_domain_length(&self) -> Real {
         self.bem_length
             .unwrap_or(self.x_c + self.overlap + self.beach_length)
+    }
+    /// The coupled run's BEM parameters from the BEM alone's (`base`): its own
+    /// beach and, if set, its own steps per period.
+    pub fn bem_params(&self, base: BemParams) -> BemParams {
+        let mut p = base;
+        p.beach_length = self.beach_length;
+        p.beach_strength = self.beach_strength;
+        if let Some(n) = self.bem_steps_per_period {
+            p.steps_per_period = n;
+        }
+        if let Some(s) = self.bem_coarse_spacing {
+            p.coarse_spacing = s;
+            p.fine_end = Some(self.bem_fine_end.unwrap_or(self.x_c + self.overlap));
+        }
+        p
     }
 }
 
@@ -441,6 +472,10 @@ pub struct BemParams {
     /// Ratio of neighbouring element lengths where the spacing grows (1 < r <= 1.5).
     #[serde(default = "default_spacing_growth")]
     pub spacing_growth: Real,
+    /// With `coarse_spacing`, if set (m): the fine spacing covers x < fine_end, fixed,
+    /// instead of following the front (front_speed and front_margin are not used).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fine_end: Option<Real>,
 }
 
 fn default_front_margin() -> Real {
@@ -472,6 +507,7 @@ impl Default for BemParams {
             front_speed: 0.0,
             front_margin: default_front_margin(),
             spacing_growth: default_spacing_growth(),
+            fine_end: None,
         }
     }
 }
@@ -889,6 +925,18 @@ impl Case {
                     "must be zero or positive (wavelengths)",
                 ));
             }
+            if let Some(x) = b.fine_end {
+                if !x.is_finite() || x <= 0.0 {
+                    return Err(bad("bem.fine_end", x, "must be a position above 0 (m)"));
+                }
+                if b.coarse_spacing <= 0.0 {
+                    return Err(bad(
+                        "bem.fine_end",
+                        x,
+                        "the end of the fine spacing needs a coarse one beyond it: set bem.coarse_spacing",
+                    ));
+                }
+            }
             if !b.spacing_growth.is_finite() || b.spacing_growth <= 1.0 || b.spacing_growth > 1.5 {
                 return Err(bad(
                     "bem.spacing_growth",
@@ -955,6 +1003,32 @@ impl Case {
                         "coupling.wall_taper",
                         w,
                         "must be above 0 and shorter than the overlap (m)",
+                    ));
+                }
+            }
+            if let Some(n) = c.bem_steps_per_period {
+                finite_pos("coupling.bem_steps_per_period", n)?;
+            }
+            if let Some(s) = c.bem_coarse_spacing {
+                finite_pos("coupling.bem_coarse_spacing", s)?;
+            }
+            if let Some(x) = c.bem_fine_end {
+                if c.bem_coarse_spacing.is_none() {
+                    return Err(bad(
+                        "coupling.bem_fine_end",
+                        x,
+                        "the end of the fine spacing needs a coarse one beyond it: set coupling.bem_coarse_spacing",
+                    ));
+                }
+                if !x.is_finite() || x < c.x_c + c.overlap - 1e-9 || x > c.bem_domain_length() {
+                    return Err(bad(
+                        "coupling.bem_fine_end",
+                        x,
+                        &format!(
+                            "the fine spacing must cover the overlap: from x_c + overlap = {} m to the BEM domain's end, {} m",
+                            c.x_c + c.overlap,
+                            c.bem_domain_length()
+                        ),
                     ));
                 }
             }
@@ -1255,6 +1329,70 @@ t_end = 1.0
 interval = 0.1
 "#;
 
+    /// The coupled run's BEM takes the coupling's beach, steps and beach spacing,
+    /// and the BEM alone's parameters otherwise.
+    #[test]
+    fn coupled_bem_params_take_the_coupling_keys() {
+        let c = Case::parse(
+            COUPLED,
+            "c.toml",
+            &[
+                "coupling.bem_steps_per_period=30".into(),
+                "coupling.bem_coarse_spacing=0.25".into(),
+            ],
+        )
+        .expect("parses");
+        c.validate("c.toml").expect("valid");
+        let k = c.coupling.as_ref().expect("coupling");
+        let base = BemParams::default();
+        let p = k.bem_params(base.clone());
+        assert_eq!(p.steps_per_period, 30.0);
+        assert_eq!(p.coarse_spacing, 0.25);
+        // The fine spacing covers the overlap, to x_c + overlap by default.
+        assert_eq!(p.fine_end, Some(4.0));
+        assert_eq!(p.beach_length, 4.0);
+        assert_eq!(p.nodes_per_wavelength, base.nodes_per_wavelength);
+        let c = Case::parse(
+            COUPLED,
+            "c.toml",
+            &[
+                "coupling.bem_coarse_spacing=0.25".into(),
+                "coupling.bem_fine_end=5.5".into(),
+            ],
+        )
+        .expect("parses");
+        c.validate("c.toml").expect("valid");
+        let p = c
+            .coupling
+            .as_ref()
+            .expect("coupling")
+            .bem_params(base.clone());
+        assert_eq!(
+            (p.fine_end, p.steps_per_period),
+            (Some(5.5), base.steps_per_period)
+        );
+        // Inside the overlap, or beyond the BEM's domain (x_c + overlap + beach = 8 m).
+        for x in ["3.5", "8.5"] {
+            let c = Case::parse(
+                COUPLED,
+                "c.toml",
+                &[
+                    "coupling.bem_coarse_spacing=0.25".into(),
+                    format!("coupling.bem_fine_end={x}"),
+                ],
+            )
+            .expect("parses");
+            let e = c.validate("c.toml").expect_err(x);
+            assert!(e.to_string().contains("coupling.bem_fine_end"), "{x}: {e}");
+        }
+        // The BEM alone's fixed fine end needs a coarse spacing.
+        let e = Case::parse(COUPLED, "c.toml", &["bem.fine_end=5".into()])
+            .expect("parses")
+            .validate("c.toml")
+            .expect_err("fine_end without coarse_spacing");
+        assert!(e.to_string().contains("bem.fine_end"), "{e}");
+    }
+
     #[test]
     fn coupling_table_parses_and_bad_values_are_named() {
         let c = Case::parse(COUPLED, "c.toml", &[]).expect("parses");
@@ -1269,6 +1407,20 @@ interval = 0.1
             ("coupling.x_c=3.01", "coupling.x_c"),
             ("coupling.max_travel=1.5", "coupling.max_travel"),
             ("coupling.sample_levels=2", "coupling.sample_levels"),
+            (
+                "coupling.bem_steps_per_period=0",
+                "coupling.bem_steps_per_period",
+            ),
+            (
+                "coupling.bem_steps_per_period=nan",
+                "coupling.bem_steps_per_period",
+            ),
+            (
+                "coupling.bem_coarse_spacing=0",
+                "coupling.bem_coarse_spacing",
+            ),
+            // Without a coarse spacing, and inside the overlap.
+            ("coupling.bem_fine_end=5", "coupling.bem_fine_end"),
             // The wall (the default here) has no mass correction.
             (
                 "coupling.mass_correction_time=0.05",
