@@ -160,48 +160,26 @@ const fn series_terms() -> [[usize; 64]; 3] {
 const SERIES_MIN_DISTANCE: Real = 2.0;
 
 /// 1/(k (k + 2)) for odd k, 1/(k (k + 1)) for even k (the single layer's series).
-const SERIES_G: [Real; SERIES_MAX + 1] = series_g();
+const SERIES_G: [Real; SERIES_MAX + 1] = series_coefficients(0);
 /// 1/k for odd k, 1/(k + 1) for even k (the double layer's and grad G's series).
-const SERIES_H: [Real; SERIES_MAX + 1] = series_h();
+const SERIES_H: [Real; SERIES_MAX + 1] = series_coefficients(1);
 /// (k - 1)/k for odd k, 1 for even k (grad dG/dn's series).
-const SERIES_U: [Real; SERIES_MAX + 1] = series_u();
+const SERIES_U: [Real; SERIES_MAX + 1] = series_coefficients(2);
 
-const fn series_g() -> [Real; SERIES_MAX + 1] {
+/// The coefficients above, by `kind` (0: G, 1: H, 2: U); index 0 unused.
+const fn series_coefficients(kind: u8) -> [Real; SERIES_MAX + 1] {
     let mut c = [0.0; SERIES_MAX + 1];
     let mut k = 1;
     while k <= SERIES_MAX {
         let kr = k as Real;
-        c[k] = if k % 2 == 1 {
-            1.0 / (kr * (kr + 2.0))
-        } else {
-            1.0 / (kr * (kr + 1.0))
+        c[k] = match (kind, k % 2 == 1) {
+            (0, true) => 1.0 / (kr * (kr + 2.0)),
+            (0, false) => 1.0 / (kr * (kr + 1.0)),
+            (1, true) => 1.0 / kr,
+            (1, false) => 1.0 / (kr + 1.0),
+            (_, true) => (kr - 1.0) / kr,
+            (_, false) => 1.0,
         };
-        k += 1;
-    }
-    c
-}
-
-const fn series_h() -> [Real; SERIES_MAX + 1] {
-    let mut c = [0.0; SERIES_MAX + 1];
-    let mut k = 1;
-    while k <= SERIES_MAX {
-        let kr = k as Real;
-        c[k] = if k % 2 == 1 {
-            1.0 / kr
-        } else {
-            1.0 / (kr + 1.0)
-        };
-        k += 1;
-    }
-    c
-}
-
-const fn series_u() -> [Real; SERIES_MAX + 1] {
-    let mut c = [0.0; SERIES_MAX + 1];
-    let mut k = 1;
-    while k <= SERIES_MAX {
-        let kr = k as Real;
-        c[k] = if k % 2 == 1 { (kr - 1.0) / kr } else { 1.0 };
         k += 1;
     }
     c
