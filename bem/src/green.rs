@@ -358,9 +358,9 @@ pub fn singular_integrals(a: Vec2, b: Vec2, at_start: bool) -> ElementIntegrals 
     }
 }
 
-/// Integrals for the interior representation of the gradient at x:
+/// Integrals for the interior representation of the gradient at x (zero by default):
 /// int grad_x G N_k ds and int grad_x (dG/dn_y) N_k ds, k = 0, 1.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct GradientIntegrals {
     /// int grad_x G (1 - xi) ds.
     pub gg0: Vec2,
@@ -378,13 +378,7 @@ pub struct GradientIntegrals {
 /// with adaptive subdivision (pieces at least twice their length away).
 pub fn gradient_integrals(x: Vec2, a: Vec2, b: Vec2) -> GradientIntegrals {
     let n = element_normal(a, b);
-    let mut out = GradientIntegrals {
-        gg0: Vec2::zeros(),
-        gg1: Vec2::zeros(),
-        hg0: Vec2::zeros(),
-        hg1: Vec2::zeros(),
-        values: ElementIntegrals::default(),
-    };
+    let mut out = GradientIntegrals::default();
     adaptive_grad(x, a, b, n, 0.0, 1.0, 0, &mut out);
     out
 }
@@ -417,24 +411,29 @@ fn adaptive_grad(
         let xi = mid + half * s;
         let y = a + xi * (b - a);
         let r = y - x;
-        let r2 = r.norm_squared();
-        let rn = r.dot(&n);
-        let g = -0.5 * r2.ln() * INV_2PI;
-        let h = -rn / r2 * INV_2PI;
-        // grad_x G = r/(2 pi r^2); grad_x dG/dn = (n/r^2 - 2 (r.n) r/r^4)/(2 pi).
-        let gg = r / r2 * INV_2PI;
-        let hg = (n / r2 - 2.0 * rn * r / (r2 * r2)) * INV_2PI;
         let wj = w * half * l;
-        let (w0, w1) = (wj * (1.0 - xi), wj * xi);
-        out.values.g0 += w0 * g;
-        out.values.g1 += w1 * g;
-        out.values.h0 += w0 * h;
-        out.values.h1 += w1 * h;
-        out.gg0 += w0 * gg;
-        out.gg1 += w1 * gg;
-        out.hg0 += w0 * hg;
-        out.hg1 += w1 * hg;
+        add_gradient_point(out, r, n, wj * (1.0 - xi), wj * xi);
     }
+}
+
+/// Adds one quadrature point, r = y - x, with the weights w0, w1 of the two shape
+/// functions, to the value and gradient integrals.
+fn add_gradient_point(out: &mut GradientIntegrals, r: Vec2, n: Vec2, w0: Real, w1: Real) {
+    let r2 = r.norm_squared();
+    let rn = r.dot(&n);
+    let g = -0.5 * r2.ln() * INV_2PI;
+    let h = -rn / r2 * INV_2PI;
+    // grad_x G = r/(2 pi r^2); grad_x dG/dn = (n/r^2 - 2 (r.n) r/r^4)/(2 pi).
+    let gg = r / r2 * INV_2PI;
+    let hg = (n / r2 - 2.0 * rn * r / (r2 * r2)) * INV_2PI;
+    out.values.g0 += w0 * g;
+    out.values.g1 += w1 * g;
+    out.values.h0 += w0 * h;
+    out.values.h1 += w1 * h;
+    out.gg0 += w0 * gg;
+    out.gg1 += w1 * gg;
+    out.hg0 += w0 * hg;
+    out.hg1 += w1 * hg;
 }
 
 #[cfg(test)]
@@ -462,13 +461,7 @@ mod tests {
     /// at least 600 of its lengths from the point, so exact to rounding.
     fn reference(x: Vec2, a: Vec2, b: Vec2) -> GradientIntegrals {
         let n = element_normal(a, b);
-        let mut out = GradientIntegrals {
-            gg0: Vec2::zeros(),
-            gg1: Vec2::zeros(),
-            hg0: Vec2::zeros(),
-            hg1: Vec2::zeros(),
-            values: ElementIntegrals::default(),
-        };
+        let mut out = GradientIntegrals::default();
         let pieces = 400;
         for i in 0..pieces {
             let (xi0, xi1) = (i as Real / pieces as Real, (i + 1) as Real / pieces as Real);
@@ -478,22 +471,8 @@ mod tests {
             for &(s, w) in &GL8 {
                 let xi = mid + half * s;
                 let r = a + xi * (b - a) - x;
-                let r2 = r.norm_squared();
-                let rn = r.dot(&n);
                 let wj = w * half * l;
-                let (w0, w1) = (wj * (1.0 - xi), wj * xi);
-                let g = -0.5 * r2.ln() * INV_2PI;
-                let h = -rn / r2 * INV_2PI;
-                let gg = r / r2 * INV_2PI;
-                let hg = (n / r2 - 2.0 * rn * r / (r2 * r2)) * INV_2PI;
-                out.values.g0 += w0 * g;
-                out.values.g1 += w1 * g;
-                out.values.h0 += w0 * h;
-                out.values.h1 += w1 * h;
-                out.gg0 += w0 * gg;
-                out.gg1 += w1 * gg;
-                out.hg0 += w0 * hg;
-                out.hg1 += w1 * hg;
+                add_gradient_point(&mut out, r, n, wj * (1.0 - xi), wj * xi);
             }
         }
         out
