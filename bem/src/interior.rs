@@ -55,7 +55,6 @@ fn panels(flow: &Flow) -> Vec<Panel> {
 fn evaluate_at(flow: &Flow, panels: &[Panel], g: Real, x: Vec2) -> PointValue {
     let b = &flow.boundary;
     let f = &flow.field;
-    let m = b.len();
     // Nearest boundary node: its second-order Taylor field is subtracted.
     let (k, _) = b
         .points
@@ -79,7 +78,7 @@ fn evaluate_at(flow: &Flow, panels: &[Panel], g: Real, x: Vec2) -> PointValue {
     let mut phi = quad(x);
     let mut vel = quad_grad(x);
     let mut phit = pt0;
-    for (e, panel) in panels.iter().enumerate().take(m) {
+    for (e, panel) in panels.iter().enumerate() {
         let (i0, i1) = b.element_points(e);
         let (pa, pb) = (panel.a, panel.b);
         let n = b.normal(e);

@@ -502,33 +502,25 @@ impl Coupled {
         }
         let prev_flow = std::mem::replace(&mut self.flow, self.bem.flow()?);
         let eta = self.column_eta();
-        let thr = self.spec.wake_elevation.unwrap_or(0.0);
-        let asleep = self.woke_at.is_none() && eta.iter().all(|e| e.abs() <= thr);
+        let top = eta.iter().fold(0.0 as Real, |m, e| m.max(e.abs()));
+        let sleeping = self.woke_at.is_none();
+        let asleep = sleeping && top <= self.spec.wake_elevation.unwrap_or(0.0);
         let next = self.sample(eta, !asleep);
         let prev = std::mem::replace(&mut self.window.b, next);
         self.window.a = prev;
-        if self.woke_at.is_none() && !asleep {
-            // Waking: the SPH takes the flow from t_n on, whose slice was sampled for
-            // a sleeping SPH; it is sampled again in full from that flow.
+        if asleep {
+            self.eta_while_asleep = self.eta_while_asleep.max(top);
+            self.bem_time += start.elapsed().as_secs_f64();
+            return Ok(());
+        }
+        if sleeping {
+            // Waking: the level that crossed the threshold is the first the wall
+            // follows, from rest at t_n (the SPH is within one of its steps of t_n).
+            // The slice at t_n was sampled for a sleeping SPH; it is sampled again in
+            // full from the flow kept for it.
+            self.woke_at = Some(self.sph.t);
             let eta = self.window.a.eta.clone();
             self.window.a = self.sample_flow(&prev_flow, eta, None);
-        }
-        if self.woke_at.is_none() {
-            let top = self
-                .window
-                .b
-                .eta
-                .iter()
-                .fold(0.0 as Real, |m, e| m.max(e.abs()));
-            if !asleep {
-                // The level that crossed the threshold is the first the wall follows:
-                // from rest at t_n (the SPH is within one of its steps of t_n).
-                self.woke_at = Some(self.sph.t);
-            } else {
-                self.eta_while_asleep = self.eta_while_asleep.max(top);
-                self.bem_time += start.elapsed().as_secs_f64();
-                return Ok(());
-            }
         }
         if self.buffer.is_some() {
             self.bem_time += start.elapsed().as_secs_f64();
