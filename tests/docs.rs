@@ -54,6 +54,8 @@ resolution = 20
 dt = 0.001
 [bem]
 fine_end = 5.0
+breaker_slope = 0.6
+breaker_strength = 1.0
 [output]
 t_end = 1.0
 interval = 0.1

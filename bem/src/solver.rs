@@ -14,7 +14,7 @@ use tank::theory;
 use tank::wavemaker::Wavemaker;
 
 use crate::mesh::{Grading, Paddle, WallSpacing};
-use crate::stepping::{Beach, Energy, Flow, SurfaceState, TankModel};
+use crate::stepping::{Beach, Breaker, Energy, Flow, SurfaceState, TankModel};
 use crate::surface;
 use crate::{BemError, RunOptions};
 
@@ -46,7 +46,15 @@ pub struct Simulation {
     pub dt_rule: String,
     /// The variable node spacing, if the case asks for it (`bem.coarse_spacing` > 0).
     pub front: Option<FrontGrading>,
+    /// Steps taken with the breaker damping a crest in the beach (`bem.breaker_slope`).
+    pub breaker_steps: u64,
+    /// Where and when (m, s) the breaker first marked a crest.
+    pub breaker_first: Option<(Real, Real)>,
+    /// Work (m^4/s^2 per unit width and density) the breaker's pressure has taken out
+    /// of the water since t = 0, trapezoidal in time.
+    pub breaker_work: Real,
     last_power: Option<Real>,
+    last_absorbed: Option<Real>,
 }
 
 /// Variable node spacing that follows the wave front: fine nodes up to
@@ -156,6 +164,11 @@ impl Simulation {
             start: len - params.beach_length,
             nu_max: params.beach_strength * omega,
         });
+        let breaker = (beach.is_some() && params.breaker_slope > 0.0).then_some(Breaker {
+            slope: params.breaker_slope,
+            kappa: params.breaker_strength * g / omega,
+            half_width: 0.25 * lambda,
+        });
         let model = TankModel {
             depth: h,
             length: len,
@@ -164,6 +177,8 @@ impl Simulation {
             wavemaker,
             spacing,
             beach,
+            breaker,
+            breaking: Vec::new(),
         };
         let nodes: Vec<Vec2> = match &front {
             Some(f) => f
@@ -221,7 +236,11 @@ impl Simulation {
             period,
             dt_rule: rule,
             front,
+            breaker_steps: 0,
+            breaker_first: None,
+            breaker_work: 0.0,
             last_power: None,
+            last_absorbed: None,
         })
     }
 
@@ -303,7 +322,18 @@ impl Simulation {
             return Err(BemError::Diverged { t: self.t });
         }
         self.state = next;
+        self.mark_breaking();
         Ok(None)
+    }
+
+    /// Marks the crests the breaker damps over the next step, from the current state.
+    fn mark_breaking(&mut self) {
+        if self.model.mark_breaking(&self.state.nodes) > 0 {
+            self.breaker_steps += 1;
+            if self.breaker_first.is_none() {
+                self.breaker_first = Some((self.model.breaking[0], self.t));
+            }
+        }
     }
 
     /// Accumulates the wave maker's work with the power at the current step (trapezoid in time).
@@ -314,6 +344,16 @@ impl Simulation {
         self.last_power = Some(power);
     }
 
+    /// Accumulates the breaker's work with its power at the current step (trapezoid in
+    /// time; the marks, and so the power, change between steps: each step's end is
+    /// evaluated with the next step's marks, an error of the order of one step's work).
+    pub fn account_absorbed(&mut self, absorbed: Real) {
+        if let Some(p) = self.last_absorbed {
+            self.breaker_work += 0.5 * self.dt * (p + absorbed);
+        }
+        self.last_absorbed = Some(absorbed);
+    }
+
     /// Advances to time `t_end` (no outputs), returning the energy at the end and
     /// `Some(node)` if the run stopped at an overturning crest.
     pub fn advance_to(&mut self, t_end: Real) -> Result<(Energy, Option<usize>), BemError> {
@@ -321,6 +361,7 @@ impl Simulation {
             let flow = self.flow()?;
             let e = self.model.energy(&flow);
             self.account_power(e.power);
+            self.account_absorbed(e.absorbed);
             if self.t >= t_end - 1e-9 * self.dt {
                 return Ok((e, None));
             }
@@ -478,11 +519,12 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
         };
         let en = sim.model.energy(&flow);
         sim.account_power(en.power);
+        sim.account_absorbed(en.absorbed);
         let v0v = *v0.get_or_insert(en.volume);
         let e0v = *e0.get_or_insert(en.kinetic + en.potential);
         max_vol_drift = max_vol_drift.max(((en.volume - v0v) / v0v).abs());
         let total = en.kinetic + en.potential;
-        max_balance = max_balance.max((total - e0v - sim.work).abs());
+        max_balance = max_balance.max((total - e0v - sim.work + sim.breaker_work).abs());
         if sim.steps % every == 0 {
             let mut row = vec![sim.t];
             row.extend(case.output.probes.iter().map(|p| sim.eta_at(p.x)));
@@ -609,6 +651,17 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
         put("beach_start_m", b.start.into());
         put("beach_nu_max_per_s", b.nu_max.into());
     }
+    if let Some(k) = sim.model.breaker {
+        put("breaker_slope", k.slope.into());
+        put("breaker_kappa_m_s", k.kappa.into());
+        put("breaker_half_width_m", k.half_width.into());
+        put("breaker_active_steps", sim.breaker_steps.into());
+        put("breaker_work_m4_s2", sim.breaker_work.into());
+        if let Some((x, t)) = sim.breaker_first {
+            put("breaker_first_x_m", x.into());
+            put("breaker_first_t_s", t.into());
+        }
+    }
     let summary = Summary {
         case: case.name.clone(),
         solver: "bem".into(),
@@ -651,6 +704,12 @@ impl Simulation {
         for v in [g.fine, g.coarse, g.growth, g.fine_end] {
             e.f64(v);
         }
+        e.u64(self.breaker_steps);
+        let (bx, bt) = self.breaker_first.unwrap_or((Real::NAN, Real::NAN));
+        e.f64(bx);
+        e.f64(bt);
+        e.f64(self.breaker_work);
+        e.opt_f64(self.last_absorbed);
     }
 
     /// Restores the state written by [`Simulation::write_checkpoint`] into a
@@ -676,9 +735,15 @@ impl Simulation {
             fine_end: d.f64()?,
         };
         self.model.spacing.bottom_grading = graded.then_some(g);
+        self.breaker_steps = d.u64()?;
+        let (bx, bt) = (d.f64()?, d.f64()?);
+        self.breaker_first = (!bx.is_nan()).then_some((bx, bt));
+        self.breaker_work = d.f64()?;
+        self.last_absorbed = d.opt_f64()?;
         self.t = t;
         self.steps = steps;
         self.state = SurfaceState { nodes, phi };
+        self.model.mark_breaking(&self.state.nodes);
         Ok(())
     }
 

@@ -23,6 +23,35 @@ pub struct Beach {
     pub nu_max: Real,
 }
 
+/// A breaker in the beach: where a crest in the damping zone steepens past a chord
+/// slope |dy/dx| >= `slope` (or overturns), an absorbing pressure
+/// p_a / rho = kappa(x) dphi/dn is applied on the free surface around it,
+/// kappa = `kappa` cos^2(pi d / (2 w)) at a distance d < w = `half_width` from the
+/// steep chord's midpoint, for as long as it is that steep (the marks are taken from
+/// the state at the start of every step and held over the step's stages). It takes
+/// the power int p_a dphi/dn ds = int kappa (dphi/dn)^2 ds >= 0 out of the water and
+/// is independent of phi's arbitrary constant (a Newtonian damping of phi, as in the
+/// beach, is not: on a crest where phi is far from 0 its gradient across a short
+/// stretch made the crest overturn sooner).
+///
+/// Why: a potential-flow solver cannot go past an overturning, and a crest that
+/// overturns in the beach (where nothing downstream reads the solution) would stop
+/// the run. Potential-flow codes that go on through breaking take energy out of the
+/// breaking crest once an onset criterion fires, a geometric one on the front
+/// face's slope among them: an absorbing surface pressure proportional to dphi/dn
+/// (Grilli & Horrillo 1997, J. Eng. Mech. 123, for their absorbing beach; on a
+/// breaker's front face, Guignard & Grilli 2001, ISOPE; Simon et al. 2019, Coast.
+/// Eng., compare onset criteria and dissipations).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Breaker {
+    /// Chord slope |dy/dx| from which a crest in the beach is damped.
+    pub slope: Real,
+    /// The pressure's coefficient at the steep chord (m/s).
+    pub kappa: Real,
+    /// Half width (m) of the damped stretch around a steep chord.
+    pub half_width: Real,
+}
+
 /// The fixed description of a tank: geometry, wave maker, discretization of the walls.
 #[derive(Debug, Clone)]
 pub struct TankModel {
@@ -40,6 +69,11 @@ pub struct TankModel {
     pub spacing: WallSpacing,
     /// The absorbing beach, if any.
     pub beach: Option<Beach>,
+    /// The breaker in the beach, if any (only with a beach).
+    pub breaker: Option<Breaker>,
+    /// Midpoints (m) of the steep chords the breaker damps over the current step
+    /// ([`TankModel::mark_breaking`]).
+    pub breaking: Vec<Real>,
 }
 
 /// The state carried in time: the free-surface nodes and phi on them.
@@ -81,6 +115,9 @@ pub struct Energy {
     pub volume: Real,
     /// Power given to the water by the wave maker, -int (p/rho) u_b.n ds over the paddle (m^4/s^3).
     pub power: Real,
+    /// Power taken out of the water by the breaker's pressure, int (p_a/rho) dphi/dn ds
+    /// over the free surface (m^4/s^3; 0 without a breaker at work).
+    pub absorbed: Real,
 }
 
 impl TankModel {
@@ -123,6 +160,95 @@ impl TankModel {
             }
             _ => 0.0,
         }
+    }
+
+    /// The breaker's coefficient kappa(x) (m/s) of its surface pressure
+    /// p_a / rho = kappa dphi/dn: the largest of the bumps kappa_0 cos^2(pi d / (2 w))
+    /// around the marked chords, times a ramp sin^2(pi (x - x0) / (2 w)) over the
+    /// beach's first w from its start x0, so that it grows from 0 at the start
+    /// smoothly (0 without a breaker).
+    fn breaker_coefficient(&self, x: Real) -> Real {
+        let (Some(k), Some(b)) = (self.breaker, self.beach) else {
+            return 0.0;
+        };
+        let w = k.half_width;
+        let a = 0.5 * std::f64::consts::PI / w;
+        let bump = self
+            .breaking
+            .iter()
+            .filter(|&&c| (x - c).abs() < w)
+            .map(|&c| (a * (x - c)).cos().powi(2))
+            .fold(0.0, Real::max);
+        let s = x - b.start;
+        let ramp = if s <= 0.0 {
+            0.0
+        } else if s < w {
+            (a * s).sin().powi(2)
+        } else {
+            1.0
+        };
+        k.kappa * bump * ramp
+    }
+
+    /// The power the breaker's pressure takes out of the water (m^4/s^3 per unit width
+    /// and density), int (p_a/rho) dphi/dn ds over the free surface: p_a and dphi/dn
+    /// at the nodes as the free-surface condition has them, both linear along each
+    /// element, their product integrated exactly. Zero without marks.
+    pub fn breaker_power(&self, flow: &Flow) -> Real {
+        if self.breaker.is_none() || self.breaking.is_empty() {
+            return 0.0;
+        }
+        let b = &flow.boundary;
+        let nfs = b.fs_point.len();
+        let node = |j: usize| {
+            if j == 0 || j + 1 == nfs {
+                return (0.0, 0.0);
+            }
+            let q = fs_normal_derivative(b, &flow.field, j);
+            (self.breaker_coefficient(b.points[b.fs_point[j]].x) * q, q)
+        };
+        let mut power = 0.0;
+        let mut prev = node(0);
+        for j in 1..nfs {
+            let next = node(j);
+            let l = (b.points[b.fs_point[j]] - b.points[b.fs_point[j - 1]]).norm();
+            let ((a0, q0), (a1, q1)) = (prev, next);
+            power += l / 6.0 * (2.0 * a0 * q0 + a0 * q1 + a1 * q0 + 2.0 * a1 * q1);
+            prev = next;
+        }
+        power
+    }
+
+    /// Marks the crests the breaker damps over the next step: in every run of
+    /// consecutive free-surface chords inside the beach whose slope |dy/dx| is at
+    /// least the breaker's (or that are vertical or reversed), the steepest chord's
+    /// midpoint. The two chords at the walls are not looked at (as in
+    /// [`surface::overturning`]). Returns the number of marks.
+    pub fn mark_breaking(&mut self, nodes: &[Vec2]) -> usize {
+        self.breaking.clear();
+        let (Some(b), Some(k)) = (self.beach, self.breaker) else {
+            return 0;
+        };
+        // (steepness as |dy| / dx, or infinite when reversed; midpoint)
+        let mut run: Option<(Real, Real)> = None;
+        for j in 1..nodes.len().saturating_sub(2) {
+            let (p, q) = (nodes[j], nodes[j + 1]);
+            let mid = 0.5 * (p.x + q.x);
+            let (dx, dy) = (q.x - p.x, (q.y - p.y).abs());
+            let steep = if dx <= 0.0 { Real::INFINITY } else { dy / dx };
+            if mid > b.start && steep >= k.slope {
+                match run {
+                    Some((s, _)) if s >= steep => {}
+                    _ => run = Some((steep, mid)),
+                }
+            } else if let Some((_, m)) = run.take() {
+                self.breaking.push(m);
+            }
+        }
+        if let Some((_, m)) = run {
+            self.breaking.push(m);
+        }
+        self.breaking.len()
     }
 
     /// Solves the boundary problem for the state at time t and derives the
@@ -197,7 +323,12 @@ impl TankModel {
             let y = nodes[j].y;
             let nu = self.damping(nodes[j].x);
             node_rate.push(Vec2::new(u.x, u.y - nu * y));
-            phi_rate.push(-self.g * y + 0.5 * u.norm_squared() - nu * state.phi[j]);
+            let p_a = if j == 0 || j + 1 == nfs {
+                0.0
+            } else {
+                self.breaker_coefficient(nodes[j].x) * fs_normal_derivative(&b, &field, j)
+            };
+            phi_rate.push(-self.g * y + 0.5 * u.norm_squared() - nu * state.phi[j] - p_a);
         }
         let dfield = if with_phi_t {
             Some(self.phi_t(&b, &sys, &field, &velocity, &node_rate, &phi_rate)?)
@@ -390,6 +521,7 @@ impl TankModel {
             potential,
             volume: b.volume(),
             power,
+            absorbed: self.breaker_power(flow),
         }
     }
 
@@ -514,6 +646,15 @@ impl TankModel {
         self.pin_ends(t + dt, &mut out.nodes);
         Ok(out)
     }
+}
+
+/// dphi/dn at the free-surface node j (not at a wall), the mean of its two
+/// elements' values there (element p runs from point p to point p + 1).
+fn fs_normal_derivative(b: &Boundary, field: &BoundaryField, j: usize) -> Real {
+    let m = b.len();
+    let p = b.fs_point[j];
+    let prev = (p + m - 1) % m;
+    0.5 * (field.q[prev][1] + field.q[p][0])
 }
 
 /// Solves n_a.u = q_a, n_b.u = q_b for u.

@@ -189,6 +189,15 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         put("bem_stopped_x", x.into());
         put("bem_stopped_t", tb.into());
     }
+    if c.bem.model.breaker.is_some() {
+        // The BEM's breaker in its beach (bem.breaker_slope): how much it worked.
+        put("bem_breaker_active_steps", c.bem.breaker_steps.into());
+        put("bem_breaker_work_m4_s2", c.bem.breaker_work.into());
+        if let Some((x, tb)) = c.bem.breaker_first {
+            put("bem_breaker_first_x_m", x.into());
+            put("bem_breaker_first_t_s", tb.into());
+        }
+    }
     if let Some(w) = c.spec.wake_elevation {
         put("wake_elevation_m", w.into());
         put("sph_woke_at_s", c.woke_at.into());

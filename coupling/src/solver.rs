@@ -19,8 +19,10 @@
 //! BEM's (divergence-free) flow, the buffer carries the BEM's velocity profile and
 //! its free surface to x_c, and the water it hands over is the BEM's to the
 //! particles' resolution: the mass through x_c is rho0 int Q(x_c) dt, and the SPH
-//! domain's change is the mass right of x_c. If the BEM stops (an overturning in
-//! its sponge), the buffer's flow (the BEM's last level) is brought to rest over a
+//! domain's change is the mass right of x_c. A crest breaking in the BEM's sponge
+//! is damped there by the BEM's breaker if the case has one (`bem.breaker_slope`,
+//! [`bem::stepping::Breaker`]), and the BEM goes on. If the BEM stops all the same
+//! (an overturning in its sponge), the buffer's flow (the BEM's last level) is brought to rest over a
 //! quarter period, and a wall at rest then closes the SPH domain, with the overlap
 //! a sponge in front of it (`damp_overlap`).
 //!
@@ -501,6 +503,8 @@ impl Coupled {
             });
         }
         let prev_flow = std::mem::replace(&mut self.flow, self.bem.flow()?);
+        let absorbed = self.bem.model.breaker_power(&self.flow);
+        self.bem.account_absorbed(absorbed);
         let eta = self.column_eta();
         let top = eta.iter().fold(0.0 as Real, |m, e| m.max(e.abs()));
         let sleeping = self.woke_at.is_none();

@@ -476,6 +476,19 @@ pub struct BemParams {
     /// instead of following the front (front_speed and front_margin are not used).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fine_end: Option<Real>,
+    /// The breaker in the beach (needs `beach_length` > 0): the chord slope |dy/dx|
+    /// of the free surface from which a crest inside the beach is damped; 0 (the
+    /// default) for none. See `bem::stepping::Breaker`.
+    #[serde(default)]
+    pub breaker_slope: Real,
+    /// The breaker's pressure coefficient kappa (p_a / rho = kappa dphi/dn at the steep
+    /// chord) over g/omega, the characteristic wave's deep-water phase speed.
+    #[serde(default = "default_breaker_strength")]
+    pub breaker_strength: Real,
+}
+
+fn default_breaker_strength() -> Real {
+    1.0
 }
 
 fn default_front_margin() -> Real {
@@ -508,6 +521,8 @@ impl Default for BemParams {
             front_margin: default_front_margin(),
             spacing_growth: default_spacing_growth(),
             fine_end: None,
+            breaker_slope: 0.0,
+            breaker_strength: default_breaker_strength(),
         }
     }
 }
@@ -942,6 +957,31 @@ impl Case {
                     "bem.spacing_growth",
                     b.spacing_growth,
                     "must be above 1 and at most 1.5",
+                ));
+            }
+            if !b.breaker_slope.is_finite() || b.breaker_slope < 0.0 {
+                return Err(bad(
+                    "bem.breaker_slope",
+                    b.breaker_slope,
+                    "must be zero (no breaker) or a positive slope |dy/dx|",
+                ));
+            }
+            // The coupled run's BEM always has a beach (coupling.beach_length > 0).
+            if b.breaker_slope > 0.0 && b.beach_length <= 0.0 && self.coupling.is_none() {
+                return Err(bad(
+                    "bem.breaker_slope",
+                    b.breaker_slope,
+                    "the breaker acts only inside the beach: set bem.beach_length",
+                ));
+            }
+            finite_pos("bem.breaker_strength", b.breaker_strength)?;
+            // Its pressure is in the free-surface rates, not in the Taylor scheme's
+            // second derivatives.
+            if b.breaker_slope > 0.0 && b.time_scheme != TimeScheme::Rk4 {
+                return Err(bad(
+                    "bem.breaker_slope",
+                    b.breaker_slope,
+                    "the breaker works with bem.time_scheme = \"rk4\" only",
                 ));
             }
         }
@@ -1391,6 +1431,59 @@ interval = 0.1
             .validate("c.toml")
             .expect_err("fine_end without coarse_spacing");
         assert!(e.to_string().contains("bem.fine_end"), "{e}");
+    }
+
+    /// The breaker needs a beach (its own, or the coupled run's) and RK4; bad values
+    /// are named.
+    #[test]
+    fn bem_breaker_needs_a_beach_and_bad_values_are_named() {
+        let with = |text: &str, sets: &[&str]| {
+            let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+            Case::parse(text, "b.toml", &sets)
+                .expect("parses")
+                .validate("b.toml")
+        };
+        let ok = with(MINIMAL, &["bem.breaker_slope=0.6", "bem.beach_length=1"]);
+        ok.expect("a breaker in a beach");
+        for (sets, field, why) in [
+            (&["bem.breaker_slope=0.6"][..], "bem.breaker_slope", "beach"),
+            (
+                &["bem.breaker_slope=-1", "bem.beach_length=1"][..],
+                "bem.breaker_slope",
+                "positive",
+            ),
+            (
+                &[
+                    "bem.breaker_slope=0.6",
+                    "bem.beach_length=1",
+                    "bem.breaker_strength=0",
+                ][..],
+                "bem.breaker_strength",
+                "",
+            ),
+            (
+                &[
+                    "bem.breaker_slope=0.6",
+                    "bem.beach_length=1",
+                    "bem.time_scheme=\"taylor2\"",
+                ][..],
+                "bem.breaker_slope",
+                "rk4",
+            ),
+        ] {
+            let e = with(MINIMAL, sets).expect_err(field);
+            let m = e.to_string();
+            assert!(m.contains(field) && m.contains(why), "{sets:?}: {m}");
+        }
+        // The coupled run's BEM has the coupling's beach, and takes the breaker.
+        let c = Case::parse(COUPLED, "c.toml", &["bem.breaker_slope=0.6".into()]).expect("parses");
+        c.validate("c.toml").expect("the coupled run's beach");
+        let p = c
+            .coupling
+            .as_ref()
+            .expect("coupling")
+            .bem_params(c.bem.clone().expect("bem"));
+        assert_eq!((p.breaker_slope, p.beach_length), (0.6, 4.0));
     }
 
     #[test]

@@ -1,0 +1,126 @@
+//! The breaker in the beach (`bem.breaker_slope`): an absorbing pressure
+//! p_a / rho = kappa(x) dphi/dn on the free surface around a crest that has steepened
+//! past a slope inside the beach.
+//!
+//! What no one here wrote: with a pressure p_a on the free surface and fixed walls,
+//! the energy of a potential flow changes at the rate
+//! dE/dt = -int (p_a / rho) dphi/dn ds over the free surface (Bernoulli's equation on
+//! the surface, e.g. Grilli & Horrillo 1997 for their absorbing beach). The test holds
+//! the BEM's energy loss to the work the breaker's pressure did, integrated apart.
+
+mod common;
+
+use bem::Simulation;
+use common::case;
+use tank::math::Vec2;
+
+/// A standing wave of ka = 0.16 in a tank of one wavelength (2 H), the beach (of zero
+/// strength: only the breaker's domain) on its right half, the breaker's mark held at
+/// x = 1.5 H (where the slope is largest) for two periods. The walls do not move, so
+/// E(t) - E(0) = -D(t), D the breaker's work.
+fn standing_wave(breaker_strength: f64) -> Simulation {
+    let c = case(&format!(
+        r#"
+[tank]
+depth = 1.0
+length = 2.0
+[initial.standing_wave]
+amplitude = 0.05
+wavelength = 2.0
+[bem]
+nodes_per_wavelength = 40
+steps_per_period = 80
+beach_length = 1.0
+beach_strength = 0.0
+breaker_slope = 0.01
+breaker_strength = {breaker_strength}
+[output]
+t_end = 10.0
+interval = 0.01
+"#
+    ));
+    Simulation::new(&c, None).expect("set-up")
+}
+
+/// Steps two periods with the marks held (no regridding or smoothing: the energy
+/// identity is that of the time-continuous equations), returning E(0), E(end) and D.
+fn energy_budget(sim: &mut Simulation, marks: Vec<f64>) -> (f64, f64, f64) {
+    sim.model.breaking = marks;
+    let steps = (2.0 * sim.period / sim.dt).round() as usize;
+    let (mut t, dt) = (0.0, sim.dt);
+    let mut state = sim.state.clone();
+    let mut flow = sim.model.evaluate(t, &state, false).expect("flow");
+    let e = sim.model.energy(&flow);
+    let (e0, mut last) = (e.kinetic + e.potential, e.absorbed);
+    let mut work = 0.0;
+    for _ in 0..steps {
+        state = sim.model.rk4_step(t, dt, &state, &flow).expect("step");
+        t += dt;
+        flow = sim.model.evaluate(t, &state, false).expect("flow");
+        let e = sim.model.energy(&flow);
+        work += 0.5 * dt * (last + e.absorbed);
+        last = e.absorbed;
+    }
+    let e = sim.model.energy(&flow);
+    (e0, e.kinetic + e.potential, work)
+}
+
+#[test]
+fn breaker_pressure_takes_out_the_energy_it_works() {
+    // Without the breaker's pressure the scheme's own energy error over the same two
+    // periods: the floor of the comparison below.
+    let mut sim = standing_wave(1.0);
+    let (e0, e1, d) = energy_budget(&mut sim, Vec::new());
+    assert_eq!(d, 0.0);
+    let floor = (e1 - e0).abs() / e0;
+    assert!(floor < 1e-4, "energy drift without the breaker {floor:.2e}");
+
+    let mut sim = standing_wave(1.0);
+    let (e0, e1, d) = energy_budget(&mut sim, vec![1.5]);
+    let loss = e0 - e1;
+    // It must take out a good part of the energy (a pressure of the wrong sign or of
+    // no effect fails here)...
+    assert!(loss > 0.05 * e0, "lost {loss:.3e} of {e0:.3e}");
+    // ...and exactly what its pressure worked: the time integral (trapezoid, 160
+    // steps) and the scheme's floor make the difference: 3.7e-3 of D measured.
+    let rel = (loss - d).abs() / d;
+    eprintln!(
+        "drift without {floor:.2e} of E0; lost {:.4} of E0, breaker's work {d:.5e}, {rel:.2e} apart",
+        loss / e0
+    );
+    assert!(
+        rel < 1e-2,
+        "energy lost {loss:.5e}, breaker's work {d:.5e}: {rel:.2e} apart"
+    );
+
+    // Twice the strength takes out more, but not twice as much: the wave's
+    // amplitude at the mark decays in the meantime.
+    let mut sim = standing_wave(2.0);
+    let (e0b, e1b, _) = energy_budget(&mut sim, vec![1.5]);
+    assert!(e0b - e1b > loss, "{:.3e} against {loss:.3e}", e0b - e1b);
+}
+
+#[test]
+fn marks_the_steepest_chord_of_each_steep_run_inside_the_beach_only() {
+    let mut sim = standing_wave(1.0);
+    // A flat surface on [0, 2] (21 nodes), the beach from x = 1, with a steep run
+    // outside the beach (x 0.3-0.5), one inside (x 1.2-1.4, steepest chord
+    // 1.3-1.4), a reversed chord inside (x 1.7), and a steep last chord at the end
+    // wall, which is not looked at.
+    let mut nodes: Vec<Vec2> = (0..=20).map(|i| Vec2::new(0.1 * i as f64, 0.0)).collect();
+    nodes[4].y = 0.1; // chords 3-4 and 4-5: slope 1
+    nodes[13].y = 0.08; // chord 12-13: slope 0.8
+    nodes[14].y = 0.2; // chord 13-14: slope 1.2, then 14-15: 2
+    nodes[17].x = 1.58; // chord 16-17 reversed (1.6 -> 1.58)
+    nodes[20].y = 0.5;
+    let n = sim.model.mark_breaking(&nodes);
+    // Runs inside the beach: 12-15 (steepest 14-15, midpoint 1.45), 16-17 (reversed:
+    // 1.6 -> 1.58, midpoint 1.59), and not 19-20 (at the wall).
+    assert_eq!(n, 2, "marks {:?}", sim.model.breaking);
+    assert!((sim.model.breaking[0] - 1.45).abs() < 1e-12);
+    assert!((sim.model.breaking[1] - 1.59).abs() < 1e-12);
+    // A slope below the breaker's marks nothing.
+    sim.model.breaker.as_mut().expect("breaker").slope = 5.0;
+    let n = sim.model.mark_breaking(&nodes);
+    assert_eq!(n, 1, "only the reversed chord: {:?}", sim.model.breaking);
+}
