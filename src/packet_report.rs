@@ -316,6 +316,38 @@ pub fn packet(
                     _ => ", without a mass correction".to_owned(),
                 };
                 let _ = writeln!(md, "\nCoupled H/dx = {r}: largest |mass in - SPH mass change| over the largest |mass in| = {:.2}% (the target: 1%){correction}.", 100.0 * m);
+                // What the coupled run's BEM did where the packet breaks in its beach.
+                let far = match (f("bem_stopped_x"), f("bem_stopped_t")) {
+                    (Some(x), Some(t)) => format!(
+                        "its BEM overturned beyond the overlap at x/H = {:.2}, t sqrt(g/H) = {:.2}, and stopped{}",
+                        x / h,
+                        t / ts,
+                        match f("buffer_closed_by_a_wall_at_s") {
+                            Some(tc) => format!("; a wall at rest closed the SPH domain at t sqrt(g/H) = {:.2}", tc / ts),
+                            None => String::new(),
+                        }
+                    ),
+                    _ if b.summary.status.starts_with("completed") => format!(
+                        "its BEM ran to the end, t sqrt(g/H) = {:.1}",
+                        b.summary.t_end / ts
+                    ),
+                    _ => format!("the run {}", b.summary.status),
+                };
+                let breaker = match (
+                    x.get("bem_breaker_active_steps").and_then(|v| v.as_u64()),
+                    f("bem_breaker_first_x_m"),
+                    f("bem_breaker_first_t_s"),
+                    f("bem_breaker_work_m4_s2"),
+                ) {
+                    (Some(n), Some(bx), Some(bt), Some(w)) => format!(
+                        " (the breaker in its beach, bem.breaker_slope, at work over {n} BEM steps from x/H = {:.2}, t sqrt(g/H) = {:.2}: {w:.3e} m^4/s^2 taken out)",
+                        bx / h,
+                        bt / ts
+                    ),
+                    (Some(0), ..) => " (its breaker never fired)".to_owned(),
+                    _ => String::new(),
+                };
+                let _ = writeln!(md, "The coupled run at H/dx = {r}: {far}{breaker}.");
             }
         }
     }

@@ -136,6 +136,9 @@ fn resume_matches_uninterrupted(name: &str, args: &[&str]) -> serde_json::Value 
         "energy_change",
         "max_relative_volume_drift",
         "max_energy_minus_work_m4_s2",
+        "breaker_active_steps",
+        "breaker_work_m4_s2",
+        "breaker_first_t_s",
     ] {
         assert_eq!(a.get(k), b.get(k), "{k}");
     }
@@ -212,6 +215,28 @@ fn bem_taylor2_resume_after_sigkill_is_bit_identical() {
     let s = resume_matches_uninterrupted("bem-taylor2", &args);
     let scheme = s["time_scheme"].as_str().unwrap_or("");
     assert!(scheme.starts_with("taylor2"), "time_scheme {scheme:?}");
+}
+
+/// The same with the breaker at work (`bem.breaker_slope`, in a zero-strength beach
+/// from 0.5 H: marks from t = 0.77 s on, 49 of the 106 steps): its marks, steps and
+/// work are in the checkpoint and the resumed run's are the uninterrupted run's.
+#[test]
+fn bem_breaker_resume_after_sigkill_is_bit_identical() {
+    let args: Vec<&str> = BEM_ARGS
+        .iter()
+        .copied()
+        .chain([
+            "--set",
+            "bem.beach_length=7.5",
+            "--set",
+            "bem.beach_strength=0",
+            "--set",
+            "bem.breaker_slope=0.05",
+        ])
+        .collect();
+    let s = resume_matches_uninterrupted("bem-breaker", &args);
+    let steps = s["breaker_active_steps"].as_u64().unwrap_or(0);
+    assert!(steps > 20, "the breaker at work in {steps} steps");
 }
 
 /// Checks that every file in `dir` is whole: summary.json and run.json parse,

@@ -55,6 +55,8 @@ pub struct Simulation {
     pub breaker_work: Real,
     last_power: Option<Real>,
     last_absorbed: Option<Real>,
+    /// The marks the last step was taken with.
+    step_marks: Vec<Real>,
 }
 
 /// Variable node spacing that follows the wave front: fine nodes up to
@@ -164,6 +166,14 @@ impl Simulation {
             start: len - params.beach_length,
             nu_max: params.beach_strength * omega,
         });
+        if params.breaker_slope > 0.0 && beach.is_none() {
+            // Validation lets a case with a [coupling] table through (the coupled run's
+            // BEM has the coupling's beach); the BEM alone of such a case has none.
+            return Err(BemError::Case(format!(
+                "bem.breaker_slope = {}: the breaker acts only inside a beach, and this BEM has none (bem.beach_length = 0)",
+                params.breaker_slope
+            )));
+        }
         let breaker = (beach.is_some() && params.breaker_slope > 0.0).then_some(Breaker {
             slope: params.breaker_slope,
             kappa: params.breaker_strength * g / omega,
@@ -222,7 +232,7 @@ impl Simulation {
         let sub = (interval / dt - 1e-9).ceil().max(1.0);
         dt = interval / sub;
         rule.push_str(&format!(", rounded to output.interval/{sub}"));
-        Ok(Self {
+        let mut sim = Self {
             model,
             state: SurfaceState { nodes, phi },
             t: 0.0,
@@ -241,7 +251,10 @@ impl Simulation {
             breaker_work: 0.0,
             last_power: None,
             last_absorbed: None,
-        })
+            step_marks: Vec::new(),
+        };
+        sim.mark_breaking();
+        Ok(sim)
     }
 
     /// The flow at the current time, with phi_t solved.
@@ -257,6 +270,10 @@ impl Simulation {
     /// Takes one step from the flow `first` already evaluated at the current time;
     /// returns the node index of an overturning crest if one appeared.
     pub fn step_from(&mut self, first: &Flow) -> Result<Option<usize>, BemError> {
+        if !self.model.breaking.is_empty() {
+            self.breaker_steps += 1;
+        }
+        self.step_marks.clone_from(&self.model.breaking);
         let mut next = match self.time_scheme {
             TimeScheme::Rk4 => self.model.rk4_step(self.t, self.dt, &self.state, first)?,
             TimeScheme::Taylor2 => self
@@ -328,11 +345,8 @@ impl Simulation {
 
     /// Marks the crests the breaker damps over the next step, from the current state.
     fn mark_breaking(&mut self) {
-        if self.model.mark_breaking(&self.state.nodes) > 0 {
-            self.breaker_steps += 1;
-            if self.breaker_first.is_none() {
-                self.breaker_first = Some((self.model.breaking[0], self.t));
-            }
+        if self.model.mark_breaking(&self.state.nodes) > 0 && self.breaker_first.is_none() {
+            self.breaker_first = Some((self.model.breaking[0], self.t));
         }
     }
 
@@ -344,14 +358,19 @@ impl Simulation {
         self.last_power = Some(power);
     }
 
-    /// Accumulates the breaker's work with its power at the current step (trapezoid in
-    /// time; the marks, and so the power, change between steps: each step's end is
-    /// evaluated with the next step's marks, an error of the order of one step's work).
-    pub fn account_absorbed(&mut self, absorbed: Real) {
-        if let Some(p) = self.last_absorbed {
-            self.breaker_work += 0.5 * self.dt * (p + absorbed);
+    /// Accumulates the breaker's work over the step just taken, from the flow at its
+    /// end (trapezoid in time): the power at the step's end with the marks the step
+    /// used (the marks change between steps, the flow does not depend on them), the
+    /// power at its start kept from the previous call (with that step's marks).
+    pub fn account_breaker(&mut self, flow: &Flow) {
+        if self.model.breaker.is_none() {
+            return;
         }
-        self.last_absorbed = Some(absorbed);
+        if let Some(p) = self.last_absorbed {
+            let end = self.model.breaker_power_with(&self.step_marks, flow);
+            self.breaker_work += 0.5 * self.dt * (p + end);
+        }
+        self.last_absorbed = Some(self.model.breaker_power(flow));
     }
 
     /// Advances to time `t_end` (no outputs), returning the energy at the end and
@@ -361,7 +380,7 @@ impl Simulation {
             let flow = self.flow()?;
             let e = self.model.energy(&flow);
             self.account_power(e.power);
-            self.account_absorbed(e.absorbed);
+            self.account_breaker(&flow);
             if self.t >= t_end - 1e-9 * self.dt {
                 return Ok((e, None));
             }
@@ -519,7 +538,7 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
         };
         let en = sim.model.energy(&flow);
         sim.account_power(en.power);
-        sim.account_absorbed(en.absorbed);
+        sim.account_breaker(&flow);
         let v0v = *v0.get_or_insert(en.volume);
         let e0v = *e0.get_or_insert(en.kinetic + en.potential);
         max_vol_drift = max_vol_drift.max(((en.volume - v0v) / v0v).abs());
@@ -710,6 +729,7 @@ impl Simulation {
         e.f64(bt);
         e.f64(self.breaker_work);
         e.opt_f64(self.last_absorbed);
+        e.f64s(&self.step_marks);
     }
 
     /// Restores the state written by [`Simulation::write_checkpoint`] into a
@@ -740,9 +760,11 @@ impl Simulation {
         self.breaker_first = (!bx.is_nan()).then_some((bx, bt));
         self.breaker_work = d.f64()?;
         self.last_absorbed = d.opt_f64()?;
+        self.step_marks = d.f64s()?;
         self.t = t;
         self.steps = steps;
         self.state = SurfaceState { nodes, phi };
+        // The marks follow from the state (breaker_first is kept above).
         self.model.mark_breaking(&self.state.nodes);
         Ok(())
     }

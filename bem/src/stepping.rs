@@ -24,7 +24,7 @@ pub struct Beach {
 }
 
 /// A breaker in the beach: where a crest in the damping zone steepens past a chord
-/// slope |dy/dx| >= `slope` (or overturns), an absorbing pressure
+/// slope |dy/dx| >= `slope`, an absorbing pressure
 /// p_a / rho = kappa(x) dphi/dn is applied on the free surface around it,
 /// kappa = `kappa` cos^2(pi d / (2 w)) at a distance d < w = `half_width` from the
 /// steep chord's midpoint, for as long as it is that steep (the marks are taken from
@@ -166,15 +166,14 @@ impl TankModel {
     /// p_a / rho = kappa dphi/dn: the largest of the bumps kappa_0 cos^2(pi d / (2 w))
     /// around the marked chords, times a ramp sin^2(pi (x - x0) / (2 w)) over the
     /// beach's first w from its start x0, so that it grows from 0 at the start
-    /// smoothly (0 without a breaker).
-    fn breaker_coefficient(&self, x: Real) -> Real {
+    /// smoothly (0 without a breaker), with the marks `marks`.
+    fn breaker_coefficient(&self, marks: &[Real], x: Real) -> Real {
         let (Some(k), Some(b)) = (self.breaker, self.beach) else {
             return 0.0;
         };
         let w = k.half_width;
         let a = 0.5 * std::f64::consts::PI / w;
-        let bump = self
-            .breaking
+        let bump = marks
             .iter()
             .filter(|&&c| (x - c).abs() < w)
             .map(|&c| (a * (x - c)).cos().powi(2))
@@ -191,38 +190,55 @@ impl TankModel {
     }
 
     /// The power the breaker's pressure takes out of the water (m^4/s^3 per unit width
-    /// and density), int (p_a/rho) dphi/dn ds over the free surface: p_a and dphi/dn
-    /// at the nodes as the free-surface condition has them, both linear along each
+    /// and density), int (p_a/rho) dphi/dn ds over the free surface: p_a at the nodes
+    /// as the free-surface condition has it (0 at the two wall corners), dphi/dn at
+    /// each element's ends (as [`TankModel::energy`] takes it), both linear along the
     /// element, their product integrated exactly. Zero without marks.
     pub fn breaker_power(&self, flow: &Flow) -> Real {
-        if self.breaker.is_none() || self.breaking.is_empty() {
+        self.breaker_power_with(&self.breaking, flow)
+    }
+
+    /// [`TankModel::breaker_power`] with the marks `marks` instead of the current ones
+    /// (the flow does not depend on them, only its rates do).
+    pub fn breaker_power_with(&self, marks: &[Real], flow: &Flow) -> Real {
+        if self.breaker.is_none() || marks.is_empty() {
             return 0.0;
         }
         let b = &flow.boundary;
-        let nfs = b.fs_point.len();
-        let node = |j: usize| {
+        let (m, nfs, q) = (b.len(), b.fs_point.len(), &flow.field.q);
+        let p_a = |j: usize| {
             if j == 0 || j + 1 == nfs {
-                return (0.0, 0.0);
+                return 0.0;
             }
             let q = fs_normal_derivative(b, &flow.field, j);
-            (self.breaker_coefficient(b.points[b.fs_point[j]].x) * q, q)
+            self.breaker_coefficient(marks, b.points[b.fs_point[j]].x) * q
         };
         let mut power = 0.0;
-        let mut prev = node(0);
+        let mut a_prev = p_a(0);
         for j in 1..nfs {
-            let next = node(j);
-            let l = (b.points[b.fs_point[j]] - b.points[b.fs_point[j - 1]]).norm();
-            let ((a0, q0), (a1, q1)) = (prev, next);
-            power += l / 6.0 * (2.0 * a0 * q0 + a0 * q1 + a1 * q0 + 2.0 * a1 * q1);
-            prev = next;
+            let a = p_a(j);
+            let (pj, pk) = (b.fs_point[j], b.fs_point[j - 1]);
+            // The element between nodes j - 1 and j, and dphi/dn at its two ends
+            // (the free surface runs right to left in the boundary, but either way).
+            let (e, qj, qk) = if (pj + 1) % m == pk {
+                (pj, q[pj][0], q[pj][1])
+            } else {
+                (pk, q[pk][1], q[pk][0])
+            };
+            let (pa, pb) = b.element(e);
+            let l = (pb - pa).norm();
+            power += l / 6.0 * (2.0 * a * qj + a * qk + a_prev * qj + 2.0 * a_prev * qk);
+            a_prev = a;
         }
         power
     }
 
     /// Marks the crests the breaker damps over the next step: in every run of
     /// consecutive free-surface chords inside the beach whose slope |dy/dx| is at
-    /// least the breaker's (or that are vertical or reversed), the steepest chord's
-    /// midpoint. The two chords at the walls are not looked at (as in
+    /// least the breaker's, the steepest chord's midpoint (a vertical or reversed
+    /// chord counts as steepest, but in a run it does not come to that: an overturned
+    /// crest stops the run first, in [`crate::Simulation::step_from`]). Only chords
+    /// whose midpoint is inside the beach count. The two chords at the walls are not looked at (as in
     /// [`surface::overturning`]). Returns the number of marks.
     pub fn mark_breaking(&mut self, nodes: &[Vec2]) -> usize {
         self.breaking.clear();
@@ -326,7 +342,8 @@ impl TankModel {
             let p_a = if j == 0 || j + 1 == nfs {
                 0.0
             } else {
-                self.breaker_coefficient(nodes[j].x) * fs_normal_derivative(&b, &field, j)
+                self.breaker_coefficient(&self.breaking, nodes[j].x)
+                    * fs_normal_derivative(&b, &field, j)
             };
             phi_rate.push(-self.g * y + 0.5 * u.norm_squared() - nu * state.phi[j] - p_a);
         }

@@ -82,7 +82,7 @@ fn breaker_pressure_takes_out_the_energy_it_works() {
     // no effect fails here)...
     assert!(loss > 0.05 * e0, "lost {loss:.3e} of {e0:.3e}");
     // ...and exactly what its pressure worked: the time integral (trapezoid, 160
-    // steps) and the scheme's floor make the difference: 3.7e-3 of D measured.
+    // steps) and the scheme's floor make the difference: 9.3e-4 of D measured.
     let rel = (loss - d).abs() / d;
     eprintln!(
         "drift without {floor:.2e} of E0; lost {:.4} of E0, breaker's work {d:.5e}, {rel:.2e} apart",
@@ -104,9 +104,9 @@ fn breaker_pressure_takes_out_the_energy_it_works() {
 fn marks_the_steepest_chord_of_each_steep_run_inside_the_beach_only() {
     let mut sim = standing_wave(1.0);
     // A flat surface on [0, 2] (21 nodes), the beach from x = 1, with a steep run
-    // outside the beach (x 0.3-0.5), one inside (x 1.2-1.4, steepest chord
-    // 1.3-1.4), a reversed chord inside (x 1.7), and a steep last chord at the end
-    // wall, which is not looked at.
+    // outside the beach (x 0.3-0.5), one inside (x 1.2-1.5, steepest chord
+    // 1.4-1.5), a reversed chord inside (1.6 -> 1.58), and a steep last chord at the
+    // end wall, which is not looked at.
     let mut nodes: Vec<Vec2> = (0..=20).map(|i| Vec2::new(0.1 * i as f64, 0.0)).collect();
     nodes[4].y = 0.1; // chords 3-4 and 4-5: slope 1
     nodes[13].y = 0.08; // chord 12-13: slope 0.8
@@ -119,8 +119,59 @@ fn marks_the_steepest_chord_of_each_steep_run_inside_the_beach_only() {
     assert_eq!(n, 2, "marks {:?}", sim.model.breaking);
     assert!((sim.model.breaking[0] - 1.45).abs() < 1e-12);
     assert!((sim.model.breaking[1] - 1.59).abs() < 1e-12);
-    // A slope below the breaker's marks nothing.
+    // With the breaker's slope above every chord's, only the reversed chord is marked.
     sim.model.breaker.as_mut().expect("breaker").slope = 5.0;
     let n = sim.model.mark_breaking(&nodes);
     assert_eq!(n, 1, "only the reversed chord: {:?}", sim.model.breaking);
+}
+
+/// The same standing wave through `run_case`, the marks taken by the run itself at
+/// every step (slope 0.1: the flanks inside the beach, ka = 0.16): the summary's
+/// energy balance E - E0 - W + D (W the paddle's work, 0 here; D the breaker's, from
+/// the run's own accounting) stays within 2% of D (0.63% measured), where without D
+/// in it it would be all of D. No regridding or smoothing, whose own dissipation would be
+/// in the balance.
+#[test]
+fn a_run_with_the_breaker_accounts_its_work() {
+    let c = case(
+        r#"
+name = "standing wave with a breaker"
+[tank]
+depth = 1.0
+length = 2.0
+[initial.standing_wave]
+amplitude = 0.05
+wavelength = 2.0
+[bem]
+nodes_per_wavelength = 40
+steps_per_period = 80
+regrid_every = 0
+smooth_every = 0
+beach_length = 1.0
+beach_strength = 0.0
+breaker_slope = 0.1
+[output]
+t_end = 2.3
+interval = 0.01
+"#,
+    );
+    let dir = std::env::temp_dir().join(format!("bem-breaker-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let s = bem::run_case(&c, &bem::RunOptions::default(), &dir).expect("runs");
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(s.status, "completed");
+    let get = |k: &str| s.extra.get(k).and_then(|v| v.as_f64()).expect(k);
+    let (d, balance, steps) = (
+        get("breaker_work_m4_s2"),
+        get("max_energy_minus_work_m4_s2"),
+        get("breaker_active_steps"),
+    );
+    eprintln!(
+        "breaker at work {steps} steps, work {d:.4e}, largest |E - E0 - W + D| {balance:.3e}"
+    );
+    assert!(steps > 10.0 && d > 0.0, "{steps} steps, work {d}");
+    assert!(
+        balance < 0.05 * d,
+        "balance {balance:.3e} against the breaker's work {d:.3e}"
+    );
 }

@@ -503,8 +503,7 @@ impl Coupled {
             });
         }
         let prev_flow = std::mem::replace(&mut self.flow, self.bem.flow()?);
-        let absorbed = self.bem.model.breaker_power(&self.flow);
-        self.bem.account_absorbed(absorbed);
+        self.bem.account_breaker(&self.flow);
         let eta = self.column_eta();
         let top = eta.iter().fold(0.0 as Real, |m, e| m.max(e.abs()));
         let sleeping = self.woke_at.is_none();
