@@ -19,8 +19,18 @@ use tank::math::Vec2;
 /// x = 1.5 H (where the slope is largest) for two periods. The walls do not move, so
 /// E(t) - E(0) = -D(t), D the breaker's work.
 fn standing_wave(breaker_strength: f64) -> Simulation {
-    let c = case(&format!(
+    let c = standing_wave_case(&format!(
+        "breaker_slope = 0.01\nbreaker_strength = {breaker_strength}"
+    ));
+    Simulation::new(&c, None).expect("set-up")
+}
+
+/// A standing wave of ka = 0.16 in a tank of one wavelength (2 H), 80 steps per
+/// period, a zero-strength beach on its right half; `bem` adds to the `[bem]` table.
+fn standing_wave_case(bem: &str) -> tank::Case {
+    case(&format!(
         r#"
+name = "standing wave with a breaker"
 [tank]
 depth = 1.0
 length = 2.0
@@ -32,14 +42,12 @@ nodes_per_wavelength = 40
 steps_per_period = 80
 beach_length = 1.0
 beach_strength = 0.0
-breaker_slope = 0.01
-breaker_strength = {breaker_strength}
+{bem}
 [output]
-t_end = 10.0
+t_end = 2.3
 interval = 0.01
 "#
-    ));
-    Simulation::new(&c, None).expect("set-up")
+    ))
 }
 
 /// Steps two periods with the marks held (no regridding or smoothing: the energy
@@ -133,28 +141,7 @@ fn marks_the_steepest_chord_of_each_steep_run_inside_the_beach_only() {
 /// in the balance.
 #[test]
 fn a_run_with_the_breaker_accounts_its_work() {
-    let c = case(
-        r#"
-name = "standing wave with a breaker"
-[tank]
-depth = 1.0
-length = 2.0
-[initial.standing_wave]
-amplitude = 0.05
-wavelength = 2.0
-[bem]
-nodes_per_wavelength = 40
-steps_per_period = 80
-regrid_every = 0
-smooth_every = 0
-beach_length = 1.0
-beach_strength = 0.0
-breaker_slope = 0.1
-[output]
-t_end = 2.3
-interval = 0.01
-"#,
-    );
+    let c = standing_wave_case("regrid_every = 0\nsmooth_every = 0\nbreaker_slope = 0.1");
     let dir = std::env::temp_dir().join(format!("bem-breaker-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     let s = bem::run_case(&c, &bem::RunOptions::default(), &dir).expect("runs");
