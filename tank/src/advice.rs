@@ -1203,6 +1203,23 @@ fn coupling_warnings(case: &Case, wave: Option<&WaveQuantities>, out: &mut Vec<W
         } else {
             "focuses by linear theory (and is taken to break: set wavemaker.packet.break_x to where a BEM run overturns)"
         };
+        let bem_end = c.bem_domain_length();
+        let breaker = case.bem.as_ref().map_or(0.0, |b| b.breaker_slope);
+        if xb > lo && xb < bem_end && breaker <= 0.0 {
+            out.push(Warning {
+                code: "bem-stops-in-its-beach",
+                message: format!(
+                    "the packet {which} at x = {} m, inside the coupled run's BEM beach ({} m to {} m), and the case has no breaker (bem.breaker_slope)",
+                    num(xb),
+                    num(lo),
+                    num(bem_end)
+                ),
+                reason: "the coupled run's BEM carries the wave past the overlap into its beach, where the crest breaks as it does in the SPH; a potential-flow solver stops at an overturning crest, and the coupled run then brings the buffer's flow to rest and closes the SPH domain by a wall at x_c: the waves the paddle sends later are missing, and the closing is not robust to the wave's phase at x_c (reports/packet/NOTE.md, eighth session)"
+                    .into(),
+                fix: "bem.breaker_slope = 0.6 (as cases/packet.toml): an absorbing pressure on a crest steeper than that inside the beach takes its energy out, and the BEM goes on (docs/cases.md)"
+                    .into(),
+            });
+        }
         if !(xb > lo && xb < hi) {
             out.push(Warning {
                 code: "breaking-outside-sph",
@@ -1537,10 +1554,16 @@ mod tests {
             p.break_x = Some(11.98);
         }
         assert!(!codes(&shifted).contains(&"breaking-outside-sph"));
+        // It overturns at 11.98 m, in the coupled BEM's beach (11.2 m to 16.2 m): with
+        // no breaker the BEM would stop there; with one, silent.
+        assert!(codes(&shifted).contains(&"bem-stops-in-its-beach"));
+        shifted.bem.as_mut().expect("bem").breaker_slope = 0.6;
+        assert!(!codes(&shifted).contains(&"bem-stops-in-its-beach"));
         if let Some(WavemakerSpec::Packet(p)) = shifted.wavemaker.as_mut() {
             p.break_x = Some(10.5);
         }
         assert!(codes(&shifted).contains(&"breaking-outside-sph"));
+        assert!(!codes(&shifted).contains(&"bem-stops-in-its-beach"));
         // The same case run with the SPH or the BEM alone has no coupled warnings.
         for solver in [Solver::Sph, Solver::Bem] {
             let other = advise(&coupled_packet(11.0, 1.0), solver, None).codes();
