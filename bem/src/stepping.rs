@@ -115,9 +115,6 @@ pub struct Energy {
     pub volume: Real,
     /// Power given to the water by the wave maker, -int (p/rho) u_b.n ds over the paddle (m^4/s^3).
     pub power: Real,
-    /// Power taken out of the water by the breaker's pressure, int (p_a/rho) dphi/dn ds
-    /// over the free surface (m^4/s^3; 0 without a breaker at work).
-    pub absorbed: Real,
 }
 
 impl TankModel {
@@ -189,6 +186,22 @@ impl TankModel {
         k.kappa * bump * ramp
     }
 
+    /// The breaker's pressure p_a/rho = kappa dphi/dn (m^2/s^2) at the free-surface
+    /// node j with the marks `marks`: 0 at the two wall corners and without marks.
+    fn breaker_pressure(
+        &self,
+        marks: &[Real],
+        b: &Boundary,
+        field: &BoundaryField,
+        j: usize,
+    ) -> Real {
+        if marks.is_empty() || j == 0 || j + 1 == b.fs_point.len() {
+            return 0.0;
+        }
+        let x = b.points[b.fs_point[j]].x;
+        self.breaker_coefficient(marks, x) * fs_normal_derivative(b, field, j)
+    }
+
     /// The power the breaker's pressure takes out of the water (m^4/s^3 per unit width
     /// and density), int (p_a/rho) dphi/dn ds over the free surface: p_a at the nodes
     /// as the free-surface condition has it (0 at the two wall corners), dphi/dn at
@@ -206,13 +219,7 @@ impl TankModel {
         }
         let b = &flow.boundary;
         let (m, nfs, q) = (b.len(), b.fs_point.len(), &flow.field.q);
-        let p_a = |j: usize| {
-            if j == 0 || j + 1 == nfs {
-                return 0.0;
-            }
-            let q = fs_normal_derivative(b, &flow.field, j);
-            self.breaker_coefficient(marks, b.points[b.fs_point[j]].x) * q
-        };
+        let p_a = |j: usize| self.breaker_pressure(marks, b, &flow.field, j);
         let mut power = 0.0;
         let mut a_prev = p_a(0);
         for j in 1..nfs {
@@ -238,8 +245,8 @@ impl TankModel {
     /// least the breaker's, the steepest chord's midpoint (a vertical or reversed
     /// chord counts as steepest, but in a run it does not come to that: an overturned
     /// crest stops the run first, in [`crate::Simulation::step_from`]). Only chords
-    /// whose midpoint is inside the beach count. The two chords at the walls are not looked at (as in
-    /// [`surface::overturning`]). Returns the number of marks.
+    /// whose midpoint is inside the beach count; the two chords at the walls are not
+    /// looked at (as in [`surface::overturning`]). Returns the number of marks.
     pub fn mark_breaking(&mut self, nodes: &[Vec2]) -> usize {
         self.breaking.clear();
         let (Some(b), Some(k)) = (self.beach, self.breaker) else {
@@ -339,12 +346,7 @@ impl TankModel {
             let y = nodes[j].y;
             let nu = self.damping(nodes[j].x);
             node_rate.push(Vec2::new(u.x, u.y - nu * y));
-            let p_a = if j == 0 || j + 1 == nfs {
-                0.0
-            } else {
-                self.breaker_coefficient(&self.breaking, nodes[j].x)
-                    * fs_normal_derivative(&b, &field, j)
-            };
+            let p_a = self.breaker_pressure(&self.breaking, &b, &field, j);
             phi_rate.push(-self.g * y + 0.5 * u.norm_squared() - nu * state.phi[j] - p_a);
         }
         let dfield = if with_phi_t {
@@ -538,7 +540,6 @@ impl TankModel {
             potential,
             volume: b.volume(),
             power,
-            absorbed: self.breaker_power(flow),
         }
     }
 

@@ -59,15 +59,15 @@ fn energy_budget(sim: &mut Simulation, marks: Vec<f64>) -> (f64, f64, f64) {
     let mut state = sim.state.clone();
     let mut flow = sim.model.evaluate(t, &state, false).expect("flow");
     let e = sim.model.energy(&flow);
-    let (e0, mut last) = (e.kinetic + e.potential, e.absorbed);
+    let (e0, mut last) = (e.kinetic + e.potential, sim.model.breaker_power(&flow));
     let mut work = 0.0;
     for _ in 0..steps {
         state = sim.model.rk4_step(t, dt, &state, &flow).expect("step");
         t += dt;
         flow = sim.model.evaluate(t, &state, false).expect("flow");
-        let e = sim.model.energy(&flow);
-        work += 0.5 * dt * (last + e.absorbed);
-        last = e.absorbed;
+        let absorbed = sim.model.breaker_power(&flow);
+        work += 0.5 * dt * (last + absorbed);
+        last = absorbed;
     }
     let e = sim.model.energy(&flow);
     (e0, e.kinetic + e.potential, work)
