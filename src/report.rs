@@ -724,10 +724,10 @@ fn measure_sph(particles: usize, steps: u64, pool: &rayon::ThreadPool) -> Result
         }
         t0.elapsed().as_secs_f64()
     });
-    // State, RK4 copies (3 states and one rate array), the neighbour list (~65
-    // 4-byte indices) and the per-point scratch: about 0.55 kB per particle.
-    let bytes = 3.0 * 40.0 + 40.0 + 65.0 * 4.0 + 120.0;
-    Ok((1e6 * el / (steps as Real * n as Real), bytes))
+    Ok((
+        1e6 * el / (steps as Real * n as Real),
+        sph::evaluator::BYTES_PER_PARTICLE,
+    ))
 }
 
 /// `nwt bench`: microseconds per fluid particle per RK4 step on still water in a
@@ -753,8 +753,8 @@ pub fn bench(particles: usize, steps: u64, pool: &rayon::ThreadPool, threads: us
         let el = t0.elapsed().as_secs_f64();
         let per = 1e6 * el / (steps as Real * n as Real);
         println!(
-            "nwt bench: {n} fluid particles, {} ghosts, {:.1} neighbours per particle (with skin), {steps} RK4 steps, {threads} threads: \
-             {:.3} s; {per:.3} us per particle per RK4 step, {:.3} us per particle per force evaluation; {} neighbour-list builds",
+            "nwt bench: {n} fluid particles, {} ghosts, {:.1} neighbours per particle (within the support), {steps} RK4 steps, {threads} threads: \
+             {:.3} s; {per:.3} us per particle per RK4 step, {:.3} us per particle per force evaluation; {} neighbour searches",
             solver.eval.ghosts.len(),
             solver.eval.mean_neighbours(),
             el,

@@ -195,6 +195,12 @@ fn extreme_cases_complete_or_stop_with_a_diagnosis() {
             // by the still tank's own relaxation (measured by the control run with
             // the paddle at rest) plus 5% of the largest |W| (the ghost forces'
             // work at H/dx 4-14 is resolved to a few % of the hydrostatic part).
+            // Not for the flap at +-26.6 degrees: its expected end is a blow-up of the
+            // jet at its face, which the density guard stops; whether the last output
+            // before the stop falls before or after the jet's energy jump is decided
+            // by round-off (the same code with delta changed by 2e-7 gives an excess
+            // of 0 or 0.78 m^4/s^2, W = 0.5), so no bound holds there.
+            let bounded = slug != "flap_hinge_half_large_angle";
             let excess = num(row, "energy_above_work");
             // "-": no control was run, E - E0 - W never went above zero.
             let still = if row["still_energy_rise"] == "-" {
@@ -209,7 +215,7 @@ fn extreme_cases_complete_or_stop_with_a_diagnosis() {
             let scale = num(row, "work_scale");
             assert!(scale > 0.0, "{slug}: no work measured");
             assert!(
-                excess <= still + 0.05 * scale,
+                !bounded || excess <= still + 0.05 * scale,
                 "{slug}: E - E0 - W reached {excess:.3e}, more than the still-tank rise {still:.3e} + 5% of |W| {scale:.3e}"
             );
         } else {

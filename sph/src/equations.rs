@@ -3,11 +3,22 @@
 //! and writes only its own outputs, so the result does not depend on the number
 //! of threads.
 //!
+//! Two forms of each pass: [`first_pass_lanes`] and [`second_pass_lanes`] run over
+//! the points sorted by cell, four candidates at a time straight from the sorted
+//! arrays ([`SortedFields`]; what the solver runs, on SIMD lanes: see
+//! [`crate::lanes`]), [`first_pass`] and [`second_pass`] one neighbour at a time from
+//! a list of indices (the plain reference the fast ones are tested against).
+//!
 //! Notation: r_ij = r_i - r_j, grad_i W_ij = F(|r_ij|^2) r_ij, V_j = m/rho_j.
 
 use tank::math::{Mat2, Real, Vec2};
 
 use crate::kernel::Kernel;
+use crate::lanes::{load, splat, sum, Lanes, F4};
+use crate::neighbours::SortedCells;
+
+/// Width of the pair loops' lanes.
+pub const LANES: usize = 4;
 
 /// Constants of the scheme.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -198,4 +209,245 @@ pub fn second_pass(
         du: (-press + s.alpha * h * s.c0 * s.rho0 * visc) / rhoi + s.gravity,
         drho: -rhoi * div + s.delta * h * s.c0 * diff,
     }
+}
+
+/// The fields of the points sorted by cell (fluid and ghosts together, in the order
+/// of a [`SortedCells`]) as the lane loops read them: one array per component, each
+/// running on [`crate::neighbours::PAD`] entries past the points (zero volume there).
+#[derive(Debug, Clone, Copy)]
+pub struct SortedFields<'a> {
+    /// The points and their cells.
+    pub cells: &'a SortedCells,
+    /// Velocity, x (m/s).
+    pub ux: &'a [Real],
+    /// Velocity, y (m/s).
+    pub uy: &'a [Real],
+    /// Densities (kg/m^3).
+    pub rho: &'a [Real],
+    /// Pressures (Pa).
+    pub p: &'a [Real],
+    /// Volumes m/rho (m^2 per unit width).
+    pub vol: &'a [Real],
+}
+
+/// Four consecutive candidates of a point and their fields, as [`for_each_four_fields`]
+/// gives them.
+#[derive(Debug, Clone, Copy)]
+pub struct Four {
+    /// Sorted position of the first.
+    pub m: usize,
+    /// x and y of r_ij (m), |r_ij|^2 (m^2; support^2 past the row's end).
+    pub dx: F4,
+    /// y of r_ij (m).
+    pub dy: F4,
+    /// |r_ij|^2 (m^2).
+    pub r2: F4,
+    /// Volumes (m^2).
+    pub vol: F4,
+    /// Densities (kg/m^3).
+    pub rho: F4,
+    /// Velocity, x (m/s).
+    pub ux: F4,
+    /// Velocity, y (m/s).
+    pub uy: F4,
+    /// Pressures (Pa).
+    pub p: F4,
+}
+
+#[inline(always)]
+fn f4(c: &[Real]) -> F4 {
+    [c[0], c[1], c[2], c[3]]
+}
+
+/// Calls `g` for every four consecutive candidates m..m+4 of sorted point i, with
+/// r_ij, |r_ij|^2 and their fields: the five rows of cells around it, each from its
+/// start, cut once to a whole number of fours (the padding past the points makes room,
+/// so the loads need no bounds checks); lanes past a row's end are given
+/// |r_ij|^2 = support^2 so that they count for nothing, and fours all outside the
+/// support are skipped. Point i is among them (r_ii = 0, which every sum of eq. (5)
+/// leaves out or adds as 0).
+#[inline(always)]
+fn for_each_four_fields<L: Lanes>(
+    l: L,
+    i: usize,
+    f: &SortedFields,
+    support: Real,
+    mut g: impl FnMut(&Four),
+) {
+    let cells = f.cells;
+    let s2 = splat(support * support);
+    let (xi, yi) = (splat(cells.x[i]), splat(cells.y[i]));
+    let lane = [0.0, 1.0, 2.0, 3.0];
+    for (a, b) in cells.ranges(Vec2::new(cells.x[i], cells.y[i])) {
+        if a >= b {
+            continue;
+        }
+        let e = a + (b - a).next_multiple_of(LANES);
+        let rows = cells.x[a..e]
+            .chunks_exact(LANES)
+            .zip(cells.y[a..e].chunks_exact(LANES))
+            .zip(f.vol[a..e].chunks_exact(LANES))
+            .zip(f.rho[a..e].chunks_exact(LANES))
+            .zip(f.ux[a..e].chunks_exact(LANES))
+            .zip(f.uy[a..e].chunks_exact(LANES))
+            .zip(f.p[a..e].chunks_exact(LANES));
+        for (k, ((((((x, y), vol), rho), ux), uy), p)) in rows.enumerate() {
+            let m = a + k * LANES;
+            let dx = l.sub(xi, f4(x));
+            let dy = l.sub(yi, f4(y));
+            let r2 = l.add(l.mul(dx, dx), l.mul(dy, dy));
+            // Lanes m + k with k >= b - m are past the row's end.
+            let r2 = l.select_lt(lane, splat((b - m) as Real), r2, s2);
+            // Four candidates all outside the support count for nothing.
+            if l.any_lt(r2, s2) {
+                g(&Four {
+                    m,
+                    dx,
+                    dy,
+                    r2,
+                    vol: f4(vol),
+                    rho: f4(rho),
+                    ux: f4(ux),
+                    uy: f4(uy),
+                    p: f4(p),
+                });
+            }
+        }
+    }
+}
+
+/// What the first pass on the lanes gives for a fluid particle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FirstPassLanes {
+    /// <grad rho>^L_i, lambda_min and L_i, as [`first_pass`].
+    pub first: FirstPass,
+    /// The rates of eq. (5) but for the delta term's -delta h c0 sum (G_i + G_j).grad W V_j
+    /// (which needs the neighbours' G_j); [`second_pass_lanes`] completes D rho/Dt.
+    pub rates: Rates,
+    /// sum_j F_ij V_j r_ij (1/m): G_i's share of that term is G_i times it.
+    pub f_r: Vec2,
+    /// Fours of candidates kept in the store (those with a neighbour in the support).
+    pub fours: usize,
+}
+
+/// The first pass of sorted point i over its candidates: B_i, <grad rho>^L_i and every
+/// sum of eq. (5) but the one that needs the neighbours' gradients. It keeps, for the
+/// second pass, each four's first candidate in `store_m` and F V_j of its lanes in
+/// `store_fv` (room for every four of the candidate ranges; see [`fours_bound`]).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn first_pass_lanes<L: Lanes>(
+    l: L,
+    i: usize,
+    f: &SortedFields,
+    k: &Kernel,
+    s: &SchemeParams,
+    store_m: &mut [u32],
+    store_fv: &mut [F4],
+) -> FirstPassLanes {
+    let tiny = splat(1e-12 * k.h * k.h);
+    let z: F4 = splat(0.0);
+    // B is symmetric (grad W is along r_ij): one sum for its off-diagonal.
+    let (mut b00, mut b01, mut b11, mut gx, mut gy) = (z, z, z, z, z);
+    let (mut div, mut diff, mut frx, mut fry) = (z, z, z, z);
+    let (mut px, mut py, mut vx, mut vy, mut xx, mut xy) = (z, z, z, z, z, z);
+    let (uix, uiy) = (splat(f.ux[i]), splat(f.uy[i]));
+    let (rhoi, one) = (splat(f.rho[i]), splat(1.0));
+    let mut kept = 0;
+    for_each_four_fields(l, i, f, k.support, |q| {
+        let (dx, dy, r2) = (q.dx, q.dy, q.r2);
+        let (w, fw) = k.w_and_f_lanes(l, r2);
+        // Coincident points (i itself) contribute nothing.
+        let fv = l.select_lt(r2, tiny, z, l.mul(fw, q.vol));
+        let wv = l.select_lt(r2, tiny, z, l.mul(w, q.vol));
+        store_m[kept] = q.m as u32;
+        store_fv[kept] = fv;
+        kept += 1;
+        let (wx, wy) = (l.mul(fv, dx), l.mul(fv, dy));
+        // B -= r_ij (x) grad W V_j.
+        b00 = l.sub(b00, l.mul(dx, wx));
+        b01 = l.sub(b01, l.mul(dx, wy));
+        b11 = l.sub(b11, l.mul(dy, wy));
+        let drho = l.sub(q.rho, rhoi);
+        gx = l.add(gx, l.mul(drho, wx));
+        gy = l.add(gy, l.mul(drho, wy));
+        // Continuity: -rho_i sum (u_j - u_i).grad W V_j and delta's -2 (rho_j - rho_i) part.
+        let ux = l.sub(q.ux, uix);
+        let uy = l.sub(q.uy, uiy);
+        let u_dot_r = l.add(l.mul(ux, dx), l.mul(uy, dy));
+        div = l.add(div, l.mul(fv, u_dot_r));
+        diff = l.add(diff, l.mul(fv, drho));
+        frx = l.add(frx, wx);
+        fry = l.add(fry, wy);
+        // Momentum: -(p_j + p_i) grad W V_j (p_i's part is p_i f_r) and the viscous
+        // pi_ij = -u_dot_r/r^2 (the sign taken at the end).
+        px = l.add(px, l.mul(q.p, wx));
+        py = l.add(py, l.mul(q.p, wy));
+        let inv_r2 = l.div(one, l.select_lt(r2, tiny, one, r2));
+        let vf = l.mul(l.mul(u_dot_r, inv_r2), fv);
+        vx = l.add(vx, l.mul(vf, dx));
+        vy = l.add(vy, l.mul(vf, dy));
+        // XSPH.
+        xx = l.add(xx, l.mul(wv, ux));
+        xy = l.add(xy, l.mul(wv, uy));
+    });
+    let b01 = sum(b01);
+    let b = Mat2::new(sum(b00), b01, b01, sum(b11));
+    let lm = renormalization(&b);
+    let f_r = Vec2::new(sum(frx), sum(fry));
+    let pi = f.p[i];
+    let press = Vec2::new(sum(px), sum(py)) + pi * f_r;
+    let visc = -Vec2::new(sum(vx), sum(vy));
+    let xsph = Vec2::new(sum(xx), sum(xy));
+    let (h, ui, rho) = (k.h, Vec2::new(f.ux[i], f.uy[i]), f.rho[i]);
+    FirstPassLanes {
+        first: FirstPass {
+            grad_rho: lm * Vec2::new(sum(gx), sum(gy)),
+            lambda_min: symmetric_min_eigenvalue(&b),
+            l: lm,
+        },
+        rates: Rates {
+            dr: ui + s.xsph * xsph,
+            du: (-press + s.alpha * h * s.c0 * s.rho0 * visc) / rho + s.gravity,
+            drho: -rho * sum(div) - 2.0 * s.delta * h * s.c0 * sum(diff),
+        },
+        f_r,
+        fours: kept,
+    }
+}
+
+/// The most fours of candidates [`first_pass_lanes`] can keep for sorted point i.
+#[inline]
+pub fn fours_bound(i: usize, cells: &SortedCells) -> usize {
+    let ri = Vec2::new(cells.x[i], cells.y[i]);
+    cells
+        .ranges(ri)
+        .iter()
+        .map(|(a, b)| (b - a).div_ceil(LANES))
+        .sum()
+}
+
+/// The second pass of sorted point i: sum_j F_ij V_j G_j.r_ij over the fours the
+/// first pass kept (`store_m`, `store_fv`), with (gx, gy) the renormalized density
+/// gradients sorted as the fields. D rho_i/Dt is then the first pass's less
+/// delta h c0 (G_i.f_r + this).
+#[inline(always)]
+pub fn second_pass_lanes<L: Lanes>(
+    l: L,
+    i: usize,
+    cells: &SortedCells,
+    (gx, gy): (&[Real], &[Real]),
+    store_m: &[u32],
+    store_fv: &[F4],
+) -> Real {
+    let (xi, yi) = (splat(cells.x[i]), splat(cells.y[i]));
+    let mut acc = splat(0.0);
+    for (&m, &fv) in store_m.iter().zip(store_fv) {
+        let m = m as usize;
+        let dx = l.sub(xi, load(&cells.x, m));
+        let dy = l.sub(yi, load(&cells.y, m));
+        let g_dot_r = l.add(l.mul(load(gx, m), dx), l.mul(load(gy, m), dy));
+        acc = l.add(acc, l.mul(fv, g_dot_r));
+    }
+    sum(acc)
 }

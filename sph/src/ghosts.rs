@@ -9,7 +9,7 @@ use tank::wavemaker::{RigidMotion, Wavemaker};
 
 use crate::equations::SchemeParams;
 use crate::kernel::Kernel;
-use crate::neighbours::NeighbourList;
+use crate::neighbours::SortedCells;
 
 /// How a body moves.
 #[derive(Debug, Clone, PartialEq)]
@@ -269,13 +269,14 @@ impl GhostLayer {
     /// Interpolates the fluid at every node and sets the ghosts' velocity,
     /// pressure, density and density gradient (free slip, eq. 7).
     ///
-    /// `near` lists, for each ghost's node, the fluid particles (indices into `r`)
-    /// within the kernel support or more. Uses rayon over ghosts; each ghost writes
-    /// only its own values.
+    /// `near` sorts the fluid (its first `r.len()` points, numbered as `r`) and
+    /// possibly other points by cells of the kernel support: the candidates of each
+    /// node are taken from it. Uses rayon over ghosts; each ghost writes only its own
+    /// values.
     #[allow(clippy::too_many_arguments)]
     pub fn mirror_fields(
         &mut self,
-        near: &NeighbourList,
+        near: &SortedCells,
         r: &[Vec2],
         u: &[Vec2],
         rho: &[Real],
@@ -305,7 +306,11 @@ impl GhostLayer {
                 let (rn, rg) = (node[g], pos[g]);
                 let ub_node = m.point_velocity(rn);
                 let fit = interpolate(
-                    near.of(g).iter().map(|&j| j as usize),
+                    near.ranges(rn)
+                        .into_iter()
+                        .flat_map(|(a, b)| a..b)
+                        .map(|m| near.order[m] as usize)
+                        .filter(|&i| i < r.len()),
                     r,
                     u,
                     rho,

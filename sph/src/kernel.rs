@@ -4,9 +4,99 @@
 //!
 //! Both the value and the gradient are evaluated from r^2 without a square root
 //! for the Gaussian: grad_i W_ij = F(r^2) r_ij with F = (1/r) dW/dr.
+//!
+//! The Gaussian's exponential is [`exp_neg`], written here in plain arithmetic so
+//! that the pair loops evaluate it four at a time in SIMD registers
+//! ([`exp_neg_lanes`], the same bits) and so that every machine gives the same bits
+//! (a libm `exp` differs between libraries).
 
 use tank::case::KernelKind;
 use tank::math::{Real, PI};
+
+use crate::lanes::{pow2_of_shifted, splat, Lanes, F4, SHIFT};
+
+/// 1/n! for n = 0..13.
+const TAYLOR: [Real; 14] = [
+    1.0,
+    1.0,
+    0.5,
+    0.16666666666666666,
+    0.041666666666666664,
+    0.008333333333333333,
+    0.001388888888888889,
+    0.0001984126984126984,
+    2.48015873015873e-05,
+    2.7557319223985893e-06,
+    2.755731922398589e-07,
+    2.505210838544172e-08,
+    2.08767569878681e-09,
+    1.6059043836821613e-10,
+];
+const LOG2E: Real = std::f64::consts::LOG2_E;
+const LN2_HI: Real = 0.693_147_180_369_123_8;
+const LN2_LO: Real = 1.908_214_929_270_587_7e-10;
+/// Where exp_neg clamps its argument: exp(-708) is the smallest normal value's order.
+const EXP_ARG_MAX: Real = 708.0;
+
+/// exp(-x) for x >= 0, within 1 ulp (0.95 ulp measured against 200-bit arithmetic
+/// on [0, 9]); x is clamped to 708, the end of the normal range.
+///
+/// Cody & Waite's reduction -x = k ln 2 + r with k the nearest integer and
+/// |r| <= ln 2 / 2, ln 2 split in a 32-bit head (k ln2_hi exact) and a tail; e^r by
+/// its Taylor polynomial to degree 13 (truncation r^14/14! < 5e-18) as
+/// 1 + (r + r^2 P(r)), P by Estrin's scheme; 2^k put in the exponent bits. Only
+/// additions, multiplications and integer operations on the bits, none fused:
+/// [`exp_neg_lanes`] does the same operations four at a time.
+#[inline(always)]
+pub fn exp_neg(x: Real) -> Real {
+    let c = &TAYLOR;
+    // Not x.min(708): a NaN stays NaN.
+    let x = if EXP_ARG_MAX < x { EXP_ARG_MAX } else { x };
+    let t = SHIFT - x * LOG2E;
+    let k = t - SHIFT;
+    let r = (-x - k * LN2_HI) - k * LN2_LO;
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let p23 = c[2] + c[3] * r;
+    let p45 = c[4] + c[5] * r;
+    let p67 = c[6] + c[7] * r;
+    let p89 = c[8] + c[9] * r;
+    let p1011 = c[10] + c[11] * r;
+    let p1213 = c[12] + c[13] * r;
+    let q0 = p23 + r2 * p45;
+    let q1 = p67 + r2 * p89;
+    let q2 = p1011 + r2 * p1213;
+    let big_p = (q0 + r4 * q1) + r8 * q2;
+    let e = 1.0 + (r + r2 * big_p);
+    e * pow2_of_shifted(t)
+}
+
+/// [`exp_neg`] of four values, the same bits lane by lane.
+#[inline(always)]
+pub fn exp_neg_lanes<L: Lanes>(l: L, x: F4) -> F4 {
+    let c = &TAYLOR;
+    let s = splat;
+    let x = l.select_lt(s(EXP_ARG_MAX), x, s(EXP_ARG_MAX), x);
+    let t = l.sub(s(SHIFT), l.mul(x, s(LOG2E)));
+    let k = l.sub(t, s(SHIFT));
+    let r = l.sub(
+        l.sub(l.mul(s(-1.0), x), l.mul(k, s(LN2_HI))),
+        l.mul(k, s(LN2_LO)),
+    );
+    let r2 = l.mul(r, r);
+    let r4 = l.mul(r2, r2);
+    let r8 = l.mul(r4, r4);
+    let pair = |a: usize| l.add(s(c[a]), l.mul(s(c[a + 1]), r));
+    let (p23, p45, p67, p89, p1011, p1213) =
+        (pair(2), pair(4), pair(6), pair(8), pair(10), pair(12));
+    let q0 = l.add(p23, l.mul(r2, p45));
+    let q1 = l.add(p67, l.mul(r2, p89));
+    let q2 = l.add(p1011, l.mul(r2, p1213));
+    let big_p = l.add(l.add(q0, l.mul(r4, q1)), l.mul(r8, q2));
+    let e = l.add(s(1.0), l.add(r, l.mul(r2, big_p)));
+    l.mul(e, l.pow2_of_shifted(t))
+}
 
 /// A radially symmetric 2D kernel with compact support.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,6 +111,8 @@ pub struct Kernel {
     inv_h2: Real,
     norm: Real,
     cut: Real,
+    /// -2 norm / h^2: F = gauss_f exp(-r^2/h^2) for the Gaussian.
+    gauss_f: Real,
 }
 
 impl Kernel {
@@ -30,14 +122,16 @@ impl Kernel {
             KernelKind::Gaussian => {
                 let cut = (-9.0_f64).exp();
                 let support = 3.0 * h;
+                let norm = 1.0 / (PI * h * h * (1.0 - 10.0 * cut));
                 Self {
                     kind,
                     h,
                     support,
                     support2: support * support,
                     inv_h2: 1.0 / (h * h),
-                    norm: 1.0 / (PI * h * h * (1.0 - 10.0 * cut)),
+                    norm,
                     cut,
+                    gauss_f: -2.0 * norm / (h * h),
                 }
             }
             KernelKind::WendlandC2 => {
@@ -50,6 +144,7 @@ impl Kernel {
                     inv_h2: 1.0 / (h * h),
                     norm: 7.0 / (4.0 * PI * h * h),
                     cut: 0.0,
+                    gauss_f: 0.0,
                 }
             }
         }
@@ -68,19 +163,18 @@ impl Kernel {
     }
 
     /// (W, F) from r^2, with F = (1/r) dW/dr (1/m^4), so that grad_i W_ij = F r_ij.
-    /// Both are zero outside the support.
-    #[inline]
+    /// Both are zero outside the support (and for a NaN r^2).
+    #[inline(always)]
     pub fn w_and_f(&self, r2: Real) -> (Real, Real) {
-        if r2 >= self.support2 {
+        // As the lanes: zero unless r^2 < support^2 (so zero for a NaN).
+        let inside = r2 < self.support2;
+        if !inside {
             return (0.0, 0.0);
         }
         match self.kind {
             KernelKind::Gaussian => {
-                let e = (-r2 * self.inv_h2).exp();
-                (
-                    self.norm * (e - self.cut),
-                    -2.0 * self.norm * self.inv_h2 * e,
-                )
+                let e = exp_neg(r2 * self.inv_h2);
+                (self.norm * (e - self.cut), self.gauss_f * e)
             }
             KernelKind::WendlandC2 => {
                 let q = (r2 * self.inv_h2).sqrt();
@@ -95,10 +189,104 @@ impl Kernel {
     }
 }
 
+impl Kernel {
+    /// [`Kernel::w_and_f`] of four squared distances at once, bit for bit the same
+    /// as one at a time; zero where `r2` is outside the support.
+    #[inline(always)]
+    pub fn w_and_f_lanes<L: Lanes>(&self, l: L, r2: F4) -> (F4, F4) {
+        match self.kind {
+            KernelKind::Gaussian => {
+                let e = exp_neg_lanes(l, l.mul(r2, splat(self.inv_h2)));
+                let (s2, zero) = (splat(self.support2), splat(0.0));
+                let w = l.mul(splat(self.norm), l.sub(e, splat(self.cut)));
+                let f = l.mul(splat(self.gauss_f), e);
+                (l.select_lt(r2, s2, w, zero), l.select_lt(r2, s2, f, zero))
+            }
+            KernelKind::WendlandC2 => {
+                let mut w = [0.0; 4];
+                let mut f = [0.0; 4];
+                for k in 0..4 {
+                    (w[k], f[k]) = self.w_and_f(r2[k]);
+                }
+                (w, f)
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use tank::math::Vec2;
+
+    /// exp_neg against the library's exp (itself within about 0.5 ulp of exact) over
+    /// the range the kernel uses ([0, 9]) and beyond: within 1.5 ulp everywhere.
+    #[test]
+    fn exp_neg_is_within_one_and_a_half_ulp_of_exp() {
+        let mut worst: Real = 0.0;
+        let n = 400_000;
+        for i in 0..=n {
+            let x = 40.0 * i as Real / n as Real;
+            let (a, b) = (exp_neg(x), (-x).exp());
+            let ulp = Real::from_bits(b.to_bits() + 1) - b;
+            worst = worst.max((a - b).abs() / ulp);
+        }
+        assert!(worst <= 1.5, "worst {worst} ulp");
+        assert_eq!(exp_neg(0.0), 1.0);
+        assert_eq!(exp_neg(800.0), exp_neg(708.0));
+        assert!(exp_neg(708.0) > 0.0 && exp_neg(708.0) < 1e-307);
+        assert!(exp_neg(Real::NAN).is_nan());
+    }
+
+    /// The lanes give the bits of one at a time, on this machine's fastest lanes and
+    /// lane by lane.
+    #[test]
+    fn lanes_equal_one_at_a_time() {
+        use crate::lanes::{Best, Scalar, WithLanes};
+        struct Eval(Kernel, Vec<F4>);
+        impl WithLanes for Eval {
+            type Output = Vec<(F4, F4, F4)>;
+            fn with<L: Lanes>(self, l: L) -> Self::Output {
+                let (k, xs) = (self.0, self.1);
+                xs.iter()
+                    .map(|&x| {
+                        let (w, f) = k.w_and_f_lanes(l, x);
+                        (exp_neg_lanes(l, x), w, f)
+                    })
+                    .collect()
+            }
+        }
+        for kind in [KernelKind::Gaussian, KernelKind::WendlandC2] {
+            let k = Kernel::new(kind, 0.013);
+            let s2 = k.support2;
+            let xs: Vec<F4> = (0..500)
+                .map(|i| {
+                    let a = (i as Real * 0.618_034).fract() * 1.2 * s2;
+                    [
+                        a,
+                        0.5 * a,
+                        s2 * (1.0 - 1e-15),
+                        if i % 7 == 0 { s2 } else { 0.0 },
+                    ]
+                })
+                .chain([[Real::NAN, 800.0, 708.0, 1e-300]])
+                .collect();
+            for best in [Best::detect(), Best::Scalar(Scalar)] {
+                let got = best.dispatch(Eval(k, xs.clone()));
+                for (x, (e, w, f)) in xs.iter().zip(got) {
+                    for l in 0..4 {
+                        let (w1, f1) = k.w_and_f(x[l]);
+                        // The same bits, or NaN both (a NaN's payload may differ).
+                        let same = |a: Real, b: Real| {
+                            a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+                        };
+                        assert!(same(e[l], exp_neg(x[l])), "{best:?} {x:?}");
+                        assert!(same(w[l], w1) && same(f[l], f1), "{kind:?} {best:?} {x:?}");
+                    }
+                }
+            }
+        }
+    }
 
     fn lattice_sum(k: &Kernel, dx: Real, at: Vec2, f: impl Fn(Vec2) -> Real) -> (Real, Vec2) {
         // Sum over a lattice of spacing dx centred at the origin, points (i dx, j dx).

@@ -1,15 +1,17 @@
 //! The delta-SPH scene and its time loop: fluid particles (struct of arrays),
-//! the ghost layer of the tank, the neighbour list, and classical RK4 on
-//! (r, u, rho) with dt = CFL dx / c0 (Antuono et al. 2011, Section 3.2).
+//! the ghost layer of the tank, and classical RK4 on (r, u, rho) with
+//! dt = CFL dx / c0 (Antuono et al. 2011, Section 3.2); the right-hand side is the
+//! [`Evaluator`]'s.
 
 use rayon::prelude::*;
 use tank::case::{Case, InitialCondition};
 use tank::math::{Real, Vec2};
 
-use crate::equations::{first_pass, renormalization_sum, second_pass, Fields, Rates, SchemeParams};
+use crate::equations::{Rates, SchemeParams};
+pub use crate::evaluator::Evaluator;
 use crate::ghosts::{BodyMotion, GhostLayer, MovingCorner};
 use crate::kernel::Kernel;
-use crate::neighbours::{CellGrid, NeighbourList};
+use crate::neighbours::CellGrid;
 use tank::case::PaddleKind;
 use tank::wavemaker::{RigidMotion, Wavemaker};
 
@@ -25,9 +27,25 @@ pub struct State {
 }
 
 impl State {
-    fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.r.len()
     }
+    /// self += c * rates.
+    fn add_scaled(&mut self, c: Real, rates: &[Rates]) {
+        self.r
+            .par_iter_mut()
+            .zip(rates)
+            .for_each(|(y, k)| *y += c * k.dr);
+        self.u
+            .par_iter_mut()
+            .zip(rates)
+            .for_each(|(y, k)| *y += c * k.du);
+        self.rho
+            .par_iter_mut()
+            .zip(rates)
+            .for_each(|(y, k)| *y += c * k.drho);
+    }
+
     /// self = base + c * rates.
     fn set_axpy(&mut self, base: &State, c: Real, rates: &[Rates]) {
         self.r
@@ -100,297 +118,6 @@ impl Default for Guards {
     }
 }
 
-/// Everything the right-hand side needs besides the state: constants, ghosts,
-/// neighbour lists and scratch buffers (reused from stage to stage).
-#[derive(Debug, Clone)]
-pub struct Evaluator {
-    /// Constants of the scheme.
-    pub params: SchemeParams,
-    /// The kernel.
-    pub kernel: Kernel,
-    /// The ghost layer of the tank's walls.
-    pub ghosts: GhostLayer,
-    /// Skin added to the neighbour radius (m).
-    pub skin: Real,
-    // Points: fluid [0, n), ghosts [n, n + ng).
-    all_r: Vec<Vec2>,
-    all_u: Vec<Vec2>,
-    all_rho: Vec<Real>,
-    all_p: Vec<Real>,
-    all_vol: Vec<Real>,
-    all_grad: Vec<Vec2>,
-    list: NeighbourList,
-    node_list: NeighbourList,
-    list_r: Vec<Vec2>,
-    list_nodes: Vec<Vec2>,
-    /// Mass of each fluid particle (kg per unit width), fixed in time: rho_i(0) dx^2,
-    /// so that every particle's volume m_i/rho_i is dx^2 on the initial lattice.
-    pub mass: Vec<Real>,
-    /// Smallest eigenvalue of B_i from the last evaluation (free-surface detection).
-    pub lambda_min: Vec<Real>,
-    rates: Vec<Rates>,
-    /// Number of neighbour-list builds so far.
-    pub list_builds: u64,
-}
-
-impl Evaluator {
-    /// An evaluator over the given ghosts (possibly none), with a neighbour-list skin (m).
-    pub fn new(params: SchemeParams, kernel: Kernel, ghosts: GhostLayer, skin: Real) -> Self {
-        Self {
-            params,
-            kernel,
-            ghosts,
-            skin,
-            all_r: vec![],
-            all_u: vec![],
-            all_rho: vec![],
-            all_p: vec![],
-            all_vol: vec![],
-            all_grad: vec![],
-            list: NeighbourList::default(),
-            node_list: NeighbourList::default(),
-            list_r: vec![],
-            list_nodes: vec![],
-            mass: vec![],
-            lambda_min: vec![],
-            rates: vec![],
-            list_builds: 0,
-        }
-    }
-
-    /// Mean number of neighbours (fluid and ghost, within support + skin) per fluid particle.
-    pub fn mean_neighbours(&self) -> Real {
-        self.list.mean_count()
-    }
-
-    /// Power of the wave maker's paddle on the fluid (m^4/s^3 per unit density):
-    /// the pressure and viscous forces of eq. (5) that the ghosts mirrored for `body` exert
-    /// on their fluid neighbours, each dotted with the body's velocity at the
-    /// ghost, summed, divided by rho0. Reads the fields of the last evaluation
-    /// ([`Evaluator::rates`]) of `n` fluid particles; each particle gathers its own
-    /// share and the shares are summed serially, so the value does not depend on
-    /// the number of threads.
-    pub fn paddle_power(&self, n: usize, body: u16) -> Real {
-        let f = self.fields();
-        let k = self.kernel;
-        let s = self.params;
-        let m = self.ghosts.motion[body as usize];
-        let tiny = 1e-12 * k.h * k.h;
-        let shares: Vec<Real> = (0..n)
-            .into_par_iter()
-            .map(|i| {
-                let mut p = 0.0;
-                for &j in self.list.of(i) {
-                    let j = j as usize;
-                    // The paddle's ghosts, and those of the bottom behind a piston's
-                    // foot, mirrored through its corner (they stand for the paddle there).
-                    if j < n || self.ghosts.field_body[j - n] != body {
-                        continue;
-                    }
-                    let rij = f.r[i] - f.r[j];
-                    let r2 = rij.norm_squared();
-                    let (_, fw) = k.w_and_f(r2);
-                    if fw == 0.0 || r2 < tiny {
-                        continue;
-                    }
-                    let fv = fw * f.vol[j];
-                    let u_dot_r = (f.u[j] - f.u[i]).dot(&rij);
-                    let force = f.vol[i]
-                        * (-(f.p[j] + f.p[i]) + s.alpha * k.h * s.c0 * s.rho0 * (-u_dot_r / r2))
-                        * fv
-                        * rij;
-                    let d = f.r[j] - m.pivot;
-                    let ub = m.velocity + m.omega * Vec2::new(-d.y, d.x);
-                    p += force.dot(&ub);
-                }
-                p
-            })
-            .collect();
-        shares.iter().sum::<Real>() / s.rho0
-    }
-
-    /// Forces the neighbour lists to be rebuilt at the next evaluation.
-    pub fn invalidate(&mut self) {
-        self.list_r.clear();
-    }
-
-    /// Places the ghosts at time t, refreshes the lists if needed, gathers the
-    /// combined fields and mirrors the fluid into the ghosts.
-    fn prepare(&mut self, t: Real, y: &State) {
-        let n = y.len();
-        self.ghosts.place(t);
-        let ng = self.ghosts.len();
-        self.all_r.clear();
-        self.all_r.extend_from_slice(&y.r);
-        self.all_r.extend_from_slice(&self.ghosts.pos);
-        // Rebuild when any point moved by more than half the skin since the last build.
-        let half = 0.5 * self.skin;
-        let moved = self.list_r.len() != self.all_r.len()
-            || self
-                .list_r
-                .par_iter()
-                .zip(&self.all_r)
-                .any(|(a, b)| (a - b).norm_squared() > half * half)
-            || self
-                .list_nodes
-                .par_iter()
-                .zip(&self.ghosts.node)
-                .any(|(a, b)| (a - b).norm_squared() > half * half);
-        if moved {
-            let radius = self.kernel.support + self.skin;
-            self.list = NeighbourList::build(&self.all_r, &y.r, radius, true);
-            self.node_list = NeighbourList::build(&y.r, &self.ghosts.node, radius, false);
-            self.list_r.clone_from(&self.all_r);
-            self.list_nodes.clone_from(&self.ghosts.node);
-            self.list_builds += 1;
-        }
-        let s = self.params;
-        // Fluid volumes m_i/rho_i; ghosts are not material: they sit on a lattice of
-        // spacing dx and each stands for the volume dx^2 = m0/rho0.
-        self.all_vol.resize(n + ng, 0.0);
-        self.all_vol[n..].fill(s.mass / s.rho0);
-        self.all_vol[..n]
-            .par_iter_mut()
-            .zip(&y.rho)
-            .zip(&self.mass)
-            .for_each(|((v, &r), &m)| *v = m / r);
-        self.ghosts.mirror_fields(
-            &self.node_list,
-            &y.r,
-            &y.u,
-            &y.rho,
-            &self.all_vol[..n],
-            &self.kernel,
-            &s,
-        );
-        self.all_u.clear();
-        self.all_u.extend_from_slice(&y.u);
-        self.all_u.extend_from_slice(&self.ghosts.u);
-        self.all_rho.clear();
-        self.all_rho.extend_from_slice(&y.rho);
-        self.all_rho.extend_from_slice(&self.ghosts.rho);
-        self.all_p.clear();
-        self.all_p.extend(y.rho.iter().map(|&r| s.pressure(r)));
-        self.all_p.extend_from_slice(&self.ghosts.p);
-        self.all_grad.resize(n + ng, Vec2::zeros());
-        self.all_grad[n..].copy_from_slice(&self.ghosts.grad_rho);
-    }
-
-    fn fields(&self) -> Fields<'_> {
-        Fields {
-            r: &self.all_r,
-            u: &self.all_u,
-            rho: &self.all_rho,
-            p: &self.all_p,
-            vol: &self.all_vol,
-        }
-    }
-
-    /// The right-hand side of eq. (5) at time t for state y.
-    pub fn rates(&mut self, t: Real, y: &State) -> &[Rates] {
-        self.prepare(t, y);
-        let n = y.len();
-        let k = self.kernel;
-        let s = self.params;
-        self.lambda_min.resize(n, 0.0);
-        {
-            // Each particle writes only its own gradient and eigenvalue.
-            let f = Fields {
-                r: &self.all_r,
-                u: &self.all_u,
-                rho: &self.all_rho,
-                p: &self.all_p,
-                vol: &self.all_vol,
-            };
-            let list = &self.list;
-            self.all_grad[..n]
-                .par_iter_mut()
-                .zip(self.lambda_min.par_iter_mut())
-                .enumerate()
-                .for_each(|(i, (g, l))| {
-                    let fp = first_pass(i, list.of(i), &f, &k);
-                    *g = fp.grad_rho;
-                    *l = fp.lambda_min;
-                });
-        }
-        let mut rates = std::mem::take(&mut self.rates);
-        rates.resize(n, Rates::default());
-        let f = self.fields();
-        let list = &self.list;
-        let grad = &self.all_grad;
-        rates
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, out)| *out = second_pass(i, list.of(i), &f, grad, &k, &s));
-        self.rates = rates;
-        &self.rates
-    }
-
-    /// Vorticity omega_i = (curl u)_z = -sum_j (u_j - u_i) x grad_i W_ij V_j, renormalized
-    /// by L_i (1/s). Needs a previous call to [`Evaluator::rates`] on the same state.
-    pub fn vorticity(&self, n: usize) -> Vec<Real> {
-        let f = self.fields();
-        let k = self.kernel;
-        (0..n)
-            .into_par_iter()
-            .map(|i| {
-                let ui = f.u[i];
-                let mut g = tank::math::Mat2::zeros(); // sum (u_j - u_i) (x) grad W V_j
-                let b = renormalization_sum(i, self.list.of(i), &f, &k, |j, gw| {
-                    g += (f.u[j] - ui) * gw.transpose()
-                });
-                // grad u = G L (row a: grad of u_a); curl = du_y/dx - du_x/dy.
-                let gu = g * crate::equations::renormalization(&b).transpose();
-                gu[(1, 0)] - gu[(0, 1)]
-            })
-            .collect()
-    }
-
-    /// Free-surface particles by Marrone et al. (2010): lambda_min(B_i) <= 0.2 is
-    /// free surface; 0.2 < lambda <= 0.75 is tested with the scan region (the
-    /// umbrella of half-size h around T = r_i + h n_i, n_i the normalized
-    /// renormalized gradient of the colour function); lambda > 0.75 is inside.
-    /// Needs a previous call to [`Evaluator::rates`] on the same state.
-    pub fn free_surface(&self, n: usize) -> Vec<bool> {
-        let f = self.fields();
-        let k = self.kernel;
-        let h = k.h;
-        (0..n)
-            .into_par_iter()
-            .map(|i| {
-                let lam = self.lambda_min[i];
-                if lam <= 0.2 {
-                    return true;
-                }
-                if lam > 0.75 {
-                    return false;
-                }
-                let ri = f.r[i];
-                let mut c = Vec2::zeros();
-                let b = renormalization_sum(i, self.list.of(i), &f, &k, |_, gw| c += gw);
-                let nu = -(crate::equations::renormalization(&b) * c);
-                if nu.norm() == 0.0 {
-                    return true;
-                }
-                let nrm = nu.normalize();
-                let tau = Vec2::new(-nrm.y, nrm.x);
-                let tp = ri + h * nrm;
-                let blocked = self.list.of(i).iter().any(|&j| {
-                    let rj = f.r[j as usize];
-                    let rji = rj - ri;
-                    let rjt = rj - tp;
-                    if rji.norm() >= std::f64::consts::SQRT_2 * h {
-                        rjt.norm() < h
-                    } else {
-                        nrm.dot(&rjt).abs() + tau.dot(&rjt).abs() < h
-                    }
-                });
-                !blocked
-            })
-            .collect()
-    }
-}
-
 /// Where the wave maker's paddle sits among the ghosts.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Paddle {
@@ -431,10 +158,8 @@ pub struct Solver {
     pub paddle: Option<Paddle>,
     /// Potential energy of the initial state (per unit density, m^4/s^2), the reference of `potential`.
     pub potential_ref: Real,
-    y0: State,
     ytmp: State,
     acc: Vec<Rates>,
-    kbuf: Vec<Rates>,
     /// Reorder the particles by cell every this many steps.
     pub sort_every: u64,
     /// The paddle's contact correction: see [`Solver::correct_paddle_contact`].
@@ -559,7 +284,7 @@ impl Solver {
         let n = r.len();
         let state = State { r, u, rho };
         let mut s = Self {
-            eval: Evaluator::new(params, kernel, ghosts, 0.4 * dx),
+            eval: Evaluator::new(params, kernel, ghosts),
             id: (0..n as u32).collect(),
             t: 0.0,
             dt: case.sph_dt().unwrap_or(sp.cfl * dx / c0),
@@ -571,10 +296,8 @@ impl Solver {
             guards: Guards::default(),
             paddle,
             potential_ref: 0.0,
-            y0: state.clone(),
             ytmp: state.clone(),
             acc: vec![Rates::default(); n],
-            kbuf: vec![Rates::default(); n],
             state,
             sort_every: 20,
             contact: ContactCorrection {
@@ -595,6 +318,14 @@ impl Solver {
         // c0 = 10 sqrt(gH), measured). With m_i = rho_i(0) dx^2 every volume is dx^2 at t = 0.
         s.eval.mass = s.state.rho.iter().map(|&r| r * dx * dx).collect();
         s.potential_ref = s.potential_raw();
+        // The neighbour search's grid never spans more than the tank's size again on
+        // each side: a particle thrown further (a run gone wrong, stopped by the
+        // guards after the step) goes to its edge cells.
+        let (l, d, top) = (s.length, s.depth, s.freeboard);
+        s.eval.bounds = Some((
+            Vec2::new(-l - d, -2.0 * d - top),
+            Vec2::new(2.0 * l + d, d + 2.0 * top),
+        ));
         Ok(s)
     }
 
@@ -676,10 +407,8 @@ impl Solver {
     /// neighbour lists are rebuilt at the next evaluation.
     fn resized(&mut self) {
         let n = self.particles();
-        self.y0.clone_from(&self.state);
         self.ytmp.clone_from(&self.state);
         self.acc.resize(n, Rates::default());
-        self.kbuf.resize(n, Rates::default());
         self.eval.invalidate();
     }
 
@@ -756,19 +485,18 @@ impl Solver {
         if let Some(p) = p {
             prescribe_state(&mut self.state, p, t);
         }
-        self.y0.clone_from(&self.state);
-        // k1
-        self.eval.rates(t, &self.y0);
+        // The state at t stays in self.state until the step's end. k1:
+        self.eval.rates(t, &self.state);
         if let Some(p) = p {
-            prescribe_rates(&mut self.eval.rates, &self.y0, p.below());
+            prescribe_rates(&mut self.eval.rates, &self.state, p.below());
         }
         self.acc.copy_from_slice(&self.eval.rates);
-        self.ytmp.set_axpy(&self.y0, 0.5 * dt, &self.acc);
+        self.ytmp.set_axpy(&self.state, 0.5 * dt, &self.acc);
         if let Some(p) = p {
             prescribe_state(&mut self.ytmp, p, t + 0.5 * dt);
         }
         if let Some(pd) = self.paddle {
-            let power = self.eval.paddle_power(self.y0.len(), pd.body);
+            let power = self.eval.paddle_power(self.state.len(), pd.body);
             if let Some(last) = self.last_power {
                 self.work += 0.5 * dt * (last + power);
             }
@@ -779,9 +507,7 @@ impl Solver {
         self.stage(t, 0.5 * dt, 2.0, Some(0.5 * dt), p);
         self.stage(t, 0.5 * dt, 2.0, Some(dt), p);
         self.stage(t, dt, 1.0, None, p);
-        let acc = std::mem::take(&mut self.acc);
-        self.state.set_axpy(&self.y0, dt / 6.0, &acc);
-        self.acc = acc;
+        self.state.add_scaled(dt / 6.0, &self.acc);
         self.t = t + dt;
         if let Some(p) = p {
             prescribe_state(&mut self.state, p, self.t);
@@ -791,7 +517,7 @@ impl Solver {
     }
 
     /// One later stage of RK4 of the step from t: the rates at (t + cs, ytmp) added to
-    /// the sum with weight w; with `next = Some(c)`, ytmp becomes y0 + c k (prescribed
+    /// the sum with weight w; with `next = Some(c)`, ytmp becomes y(t) + c k (prescribed
     /// at t + c).
     fn stage(
         &mut self,
@@ -810,8 +536,7 @@ impl Solver {
             .zip(&self.eval.rates)
             .for_each(|(a, k)| accumulate(a, k, w));
         if let Some(c) = next {
-            self.kbuf.copy_from_slice(&self.eval.rates);
-            self.ytmp.set_axpy(&self.y0, c, &self.kbuf);
+            self.ytmp.set_axpy(&self.state, c, &self.eval.rates);
             if let Some(p) = p {
                 prescribe_state(&mut self.ytmp, p, t + c);
             }
@@ -915,9 +640,7 @@ impl Solver {
         self.state = State { r, u, rho };
         self.id = id;
         self.eval.mass = mass;
-        self.y0.clone_from(&self.state);
         self.ytmp.clone_from(&self.state);
-        self.eval.invalidate();
         Ok(())
     }
 

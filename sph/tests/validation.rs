@@ -282,7 +282,7 @@ fn pair_forces_conserve_linear_momentum() {
         gravity: Vec2::new(0.0, -G),
     };
     let kernel = Kernel::new(KernelKind::Gaussian, 4.0 / 3.0 * dx);
-    let mut ev = Evaluator::new(params, kernel, GhostLayer::default(), 0.4 * dx);
+    let mut ev = Evaluator::new(params, kernel, GhostLayer::default());
     let mut seed: u64 = 12345;
     let mut rnd = || {
         seed = seed
