@@ -179,18 +179,18 @@ fn extreme_cases_complete_or_stop_with_a_diagnosis() {
             assert!(snaps >= 2, "{slug}: {snaps} particle snapshots");
             // Fixed particle masses: the mass can only change if particles are lost.
             assert!(num(row, "mass_or_volume_drift").abs() < 1e-12, "{slug}");
-            // Completed or stopped by another guard, the density and speed stayed
-            // within the weak-compressibility guards (0.05 + gH/c0^2, c0/3).
-            // (A run that the density guard stopped has, at its last step, the
-            // deviation that stopped it.)
+            // Unless a guard stopped it, the density and speed stayed within the
+            // weak-compressibility guards (0.05 + gH/c0^2, c0/3). A guard-stopped
+            // run has, at its last step, the failure that stopped it, and possibly
+            // others: the guard reports the first failure of the lowest particle id.
             let c0_factor = if slug == "c0_40" { 40.0 } else { 10.0 };
-            if !status.contains("density deviation") {
+            if !status.starts_with("stopped: unstable") {
                 assert!(
                     num(row, "max_density_deviation") <= 0.05 + 1.0 / (c0_factor * c0_factor),
                     "{slug}"
                 );
+                assert!(num(row, "max_speed_over_c0") <= 1.0 / 3.0, "{slug}");
             }
-            assert!(num(row, "max_speed_over_c0") <= 1.0 / 3.0, "{slug}");
             // Energy bounded by the work put in: E(t) - E(0) - W(t) may exceed zero
             // by the still tank's own relaxation (measured by the control run with
             // the paddle at rest) plus 5% of the largest |W| (the ghost forces'

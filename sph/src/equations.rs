@@ -349,10 +349,13 @@ pub fn first_pass_lanes<L: Lanes>(
     let z: F4 = splat(0.0);
     // B is symmetric (grad W is along r_ij): one sum for its off-diagonal.
     let (mut b00, mut b01, mut b11, mut gx, mut gy) = (z, z, z, z, z);
-    let (mut div, mut diff, mut frx, mut fry) = (z, z, z, z);
-    let (mut px, mut py, mut vx, mut vy, mut xx, mut xy) = (z, z, z, z, z, z);
+    let (mut cont, mut frx, mut fry, mut mx, mut my, mut xx, mut xy) = (z, z, z, z, z, z, z);
     let (uix, uiy) = (splat(f.ux[i]), splat(f.uy[i]));
-    let (rhoi, one) = (splat(f.rho[i]), splat(1.0));
+    let (rho, h) = (f.rho[i], k.h);
+    let (rhoi, one) = (splat(rho), splat(1.0));
+    // The viscous and the delta coefficients: alpha h c0 rho0 (kg/m^2/s), 2 delta h c0 (m^2/s).
+    let cv = splat(s.alpha * h * s.c0 * s.rho0);
+    let cd = splat(2.0 * s.delta * h * s.c0);
     let mut kept = 0;
     for_each_four_fields(l, i, f, k.support, |q| {
         let (dx, dy, r2) = (q.dx, q.dy, q.r2);
@@ -371,22 +374,22 @@ pub fn first_pass_lanes<L: Lanes>(
         let drho = l.sub(q.rho, rhoi);
         gx = l.add(gx, l.mul(drho, wx));
         gy = l.add(gy, l.mul(drho, wy));
-        // Continuity: -rho_i sum (u_j - u_i).grad W V_j and delta's -2 (rho_j - rho_i) part.
+        frx = l.add(frx, wx);
+        fry = l.add(fry, wy);
         let ux = l.sub(q.ux, uix);
         let uy = l.sub(q.uy, uiy);
         let u_dot_r = l.add(l.mul(ux, dx), l.mul(uy, dy));
-        div = l.add(div, l.mul(fv, u_dot_r));
-        diff = l.add(diff, l.mul(fv, drho));
-        frx = l.add(frx, wx);
-        fry = l.add(fry, wy);
-        // Momentum: -(p_j + p_i) grad W V_j (p_i's part is p_i f_r) and the viscous
-        // pi_ij = -u_dot_r/r^2 (the sign taken at the end).
-        px = l.add(px, l.mul(q.p, wx));
-        py = l.add(py, l.mul(q.p, wy));
+        // Continuity, negated: rho_i (u_j - u_i).grad W V_j + 2 delta h c0 (rho_j - rho_i) F V_j.
+        cont = l.add(
+            cont,
+            l.mul(fv, l.add(l.mul(rhoi, u_dot_r), l.mul(cd, drho))),
+        );
+        // Momentum times -rho_i: (p_j + alpha h c0 rho0 u_dot_r/r^2) grad W V_j (p_i's
+        // part is p_i f_r; pi_ij = -u_dot_r/r^2).
         let inv_r2 = l.div(one, l.select_lt(r2, tiny, one, r2));
-        let vf = l.mul(l.mul(u_dot_r, inv_r2), fv);
-        vx = l.add(vx, l.mul(vf, dx));
-        vy = l.add(vy, l.mul(vf, dy));
+        let t = l.add(q.p, l.mul(cv, l.mul(u_dot_r, inv_r2)));
+        mx = l.add(mx, l.mul(t, wx));
+        my = l.add(my, l.mul(t, wy));
         // XSPH.
         xx = l.add(xx, l.mul(wv, ux));
         xy = l.add(xy, l.mul(wv, uy));
@@ -395,11 +398,9 @@ pub fn first_pass_lanes<L: Lanes>(
     let b = Mat2::new(sum(b00), b01, b01, sum(b11));
     let lm = renormalization(&b);
     let f_r = Vec2::new(sum(frx), sum(fry));
-    let pi = f.p[i];
-    let press = Vec2::new(sum(px), sum(py)) + pi * f_r;
-    let visc = -Vec2::new(sum(vx), sum(vy));
+    let force = Vec2::new(sum(mx), sum(my)) + f.p[i] * f_r;
     let xsph = Vec2::new(sum(xx), sum(xy));
-    let (h, ui, rho) = (k.h, Vec2::new(f.ux[i], f.uy[i]), f.rho[i]);
+    let ui = Vec2::new(f.ux[i], f.uy[i]);
     FirstPassLanes {
         first: FirstPass {
             grad_rho: lm * Vec2::new(sum(gx), sum(gy)),
@@ -408,8 +409,8 @@ pub fn first_pass_lanes<L: Lanes>(
         },
         rates: Rates {
             dr: ui + s.xsph * xsph,
-            du: (-press + s.alpha * h * s.c0 * s.rho0 * visc) / rho + s.gravity,
-            drho: -rho * sum(div) - 2.0 * s.delta * h * s.c0 * sum(diff),
+            du: -force / rho + s.gravity,
+            drho: -sum(cont),
         },
         f_r,
         fours: kept,
