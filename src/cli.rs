@@ -7,6 +7,8 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use tank::case::{Case, CaseError};
 
+use crate::bundled::CaseSource;
+
 /// Exit status of a run that a guard stopped (the outputs up to then are kept).
 pub const EXIT_UNSTABLE: u8 = 3;
 /// Exit status of bad input (nothing was written).
@@ -227,28 +229,9 @@ pub enum ReportKind {
     Packet,
 }
 
-/// The folder of the bundled cases.
-pub fn cases_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("cases")
-}
-
-/// Resolves a case argument: a path, or the name of a bundled case.
-pub fn resolve_case(arg: &str) -> PathBuf {
-    let p = PathBuf::from(arg);
-    if p.exists() {
-        return p;
-    }
-    let dir = cases_dir();
-    for cand in [
-        dir.join(arg),
-        dir.join(format!("{arg}.toml")),
-        dir.join("regular").join(format!("{arg}.toml")),
-    ] {
-        if cand.is_file() {
-            return cand;
-        }
-    }
-    p
+/// Resolves a case argument: a file of the user's, or the name of a bundled case.
+pub fn resolve_case(arg: &str) -> CaseSource {
+    CaseSource::resolve(arg)
 }
 
 fn load(
@@ -257,7 +240,7 @@ fn load(
     resolution: Option<f64>,
     solver: SolverChoice,
 ) -> Result<Case, CaseError> {
-    let path = resolve_case(case);
+    let source = resolve_case(case);
     let mut set = set.to_vec();
     if let Some(r) = resolution {
         match solver {
@@ -265,7 +248,7 @@ fn load(
             SolverChoice::Bem => set.push(format!("bem.nodes_per_wavelength={r}")),
         }
     }
-    Case::load(&path, &set)
+    source.load(&set)
 }
 
 /// Applies `--t-end`: snapshots after the new end are dropped (they would never be reached).
@@ -464,17 +447,21 @@ fn run(cli: Cli) -> Result<ExitCode> {
             };
             let advice = tank::advice::advise(&case, which, costs.as_ref());
             if json {
-                println!("{}", serde_json::to_string_pretty(&advice)?);
+                outln!("{}", serde_json::to_string_pretty(&advice)?);
             } else {
-                print!("{}", crate::report::describe(&case, solver));
-                println!();
-                print!("{}", tank::advice::render_table(&advice));
+                out!("{}", crate::report::describe(&case, solver));
+                outln!();
+                out!("{}", tank::advice::render_table(&advice));
             }
             Ok(ExitCode::SUCCESS)
         }
         Command::List => {
+            outln!(
+                "Cases bundled in this nwt (give a name to run one; a file of yours of the same \
+                 name, or any path, is used instead):"
+            );
             for (name, desc) in crate::report::bundled_cases()? {
-                println!("{name:<24} {desc}");
+                outln!("  {name:<32} {desc}");
             }
             Ok(ExitCode::SUCCESS)
         }
@@ -536,7 +523,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             set,
             out,
         } => {
-            let path = resolve_case(&case);
+            let source = resolve_case(&case);
             // Validate everything before any run: each resolution's case must load.
             if resolutions.is_empty() || resolutions.windows(2).any(|w| w[1] <= w[0]) {
                 return Ok(bad_input(format!(
@@ -546,22 +533,29 @@ fn run(cli: Cli) -> Result<ExitCode> {
             for &r in &resolutions {
                 let mut s = set.clone();
                 s.push(format!("sph.resolution={r}"));
-                match Case::load(&path, &s).and_then(|c| with_t_end(c, t_end)) {
+                match source.load(&s).and_then(|c| with_t_end(c, t_end)) {
                     Ok(c) if c.sph.is_none() || c.bem.is_none() || c.wavemaker.is_none() => {
                         return Ok(bad_input(format!(
                             "{}: nwt compare needs a wave maker, [sph] and [bem]",
-                            path.display()
+                            source.display()
                         )))
                     }
                     Ok(_) => {}
                     Err(e) => return Ok(bad_input(e)),
                 }
             }
-            let name = path
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .unwrap_or("case")
-                .to_owned();
+            let name = match &source {
+                CaseSource::File(p) => p
+                    .file_stem()
+                    .and_then(|s| s.to_str())
+                    .unwrap_or("case")
+                    .to_owned(),
+                CaseSource::Bundled(n, _) => Path::new(n)
+                    .file_stem()
+                    .and_then(|s| s.to_str())
+                    .unwrap_or("case")
+                    .to_owned(),
+            };
             let out = out.unwrap_or_else(|| PathBuf::from("compare").join(name));
             let (pool, n) = pool(threads)?;
             let opts = crate::compare::CompareOptions {
@@ -570,9 +564,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 overrides: set,
                 t_end,
             };
-            let cmp = crate::compare::compare_case(&path, &opts, &out, &pool, n)?;
+            let cmp = crate::compare::compare_case(&source, &opts, &out, &pool, n)?;
             for r in &cmp.sph {
-                println!(
+                outln!(
                     "{} SPH H/dx = {}: eps_R surface {:.4}, probes {}",
                     cmp.case,
                     r.resolution,
@@ -585,9 +579,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 );
             }
             for c in &cmp.convergence {
-                println!("{} {}: C = {:.3}", cmp.case, c.signal, c.rate);
+                outln!("{} {}: C = {:.3}", cmp.case, c.signal, c.rate);
             }
-            println!("report: {}", out.join("README.md").display());
+            outln!("report: {}", out.join("README.md").display());
             Ok(ExitCode::SUCCESS)
         }
         Command::Sweep {
@@ -631,7 +625,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             if collect {
                 let p = crate::sweep::collect(&out, &axes)?;
-                println!("{}", p.display());
+                outln!("{}", p.display());
                 return Ok(ExitCode::SUCCESS);
             }
             let plan = crate::sweep::SweepPlan {
@@ -658,13 +652,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 (0..runs.len()).filter(|i| i % shard.1 == shard.0).count()
             );
             crate::sweep::run_sweep(&plan, shard, &out, &pool, n)?;
-            println!("{}", out.join("sweep.csv").display());
+            outln!("{}", out.join("sweep.csv").display());
             Ok(ExitCode::SUCCESS)
         }
         Command::Plot { dir } => {
             let written = crate::report::plot_run(&dir)?;
             for w in written {
-                println!("{}", w.display());
+                outln!("{}", w.display());
             }
             Ok(ExitCode::SUCCESS)
         }

@@ -11,7 +11,9 @@
 //! without redoing the others.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
+
+use crate::bundled::CaseSource;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
@@ -101,7 +103,7 @@ pub struct Comparison {
     /// Case name.
     pub case: String,
     /// The case as loaded (at the BEM's resolution).
-    pub case_file: PathBuf,
+    pub case_file: String,
     /// The BEM reference run.
     pub bem: RunResult,
     /// The SPH runs, by resolution.
@@ -121,7 +123,7 @@ pub struct Comparison {
 }
 
 /// Loads a case with the overrides, a resolution and an end time.
-fn load_case(path: &Path, opts: &CompareOptions, extra: &[String]) -> Result<Case> {
+fn load_case(source: &CaseSource, opts: &CompareOptions, extra: &[String]) -> Result<Case> {
     let mut set = opts.overrides.clone();
     if let Some(t) = opts.t_end {
         set.push(format!("output.t_end={t}"));
@@ -129,7 +131,7 @@ fn load_case(path: &Path, opts: &CompareOptions, extra: &[String]) -> Result<Cas
         set.push("output.particle_snapshots=[]".to_owned());
     }
     set.extend_from_slice(extra);
-    Ok(Case::load(path, &set)?)
+    Ok(source.load(&set)?)
 }
 
 /// Runs `case` with `solver` into `dir`, unless `dir` holds a finished run of the
@@ -255,7 +257,7 @@ fn height_in(record: &Signal, window: (Real, Real)) -> Real {
 /// `nwt compare CASE`: runs the BEM and the SPH at each resolution and writes the
 /// comparison into `out`.
 pub fn compare_case(
-    case_path: &Path,
+    source: &CaseSource,
     opts: &CompareOptions,
     out: &Path,
     pool: &rayon::ThreadPool,
@@ -275,13 +277,13 @@ pub fn compare_case(
     if let Some(n) = opts.bem_resolution {
         bem_extra.push(format!("bem.nodes_per_wavelength={n}"));
     }
-    let bem_case = load_case(case_path, opts, &bem_extra)?;
+    let bem_case = load_case(source, opts, &bem_extra)?;
     let bem_params = bem_case
         .bem
         .as_ref()
-        .with_context(|| format!("{}: the case has no [bem] section", case_path.display()))?;
+        .with_context(|| format!("{}: the case has no [bem] section", source.display()))?;
     if bem_case.sph.is_none() {
-        bail!("{}: the case has no [sph] section", case_path.display());
+        bail!("{}: the case has no [sph] section", source.display());
     }
     let name = bem_case.name.clone();
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
@@ -320,7 +322,7 @@ pub fn compare_case(
 
     let mut sph = Vec::new();
     for &r in &opts.resolutions {
-        let case = load_case(case_path, opts, &[format!("sph.resolution={r}")])?;
+        let case = load_case(source, opts, &[format!("sph.resolution={r}")])?;
         let dir = runs.join(format!("sph-{r}"));
         let s = run_cached(
             &case,
@@ -375,7 +377,7 @@ pub fn compare_case(
     let convergence = convergence_table(&sph, snapshot_time);
     let cmp = Comparison {
         case: name,
-        case_file: case_path.to_owned(),
+        case_file: source.display(),
         bem,
         sph,
         snapshot_time,
@@ -691,7 +693,7 @@ fn write_comparison(
     let _ = writeln!(md, "{}\n", case.description);
     let mut cmd = format!(
         "nwt compare {} --resolutions {}",
-        cmp.case_file.display(),
+        cmp.case_file,
         res.join(",")
     );
     if let Some(n) = opts.bem_resolution {
@@ -832,16 +834,16 @@ pub fn report_table(
     if !(scale.is_finite() && scale > 0.0) {
         bail!("--scale {scale}: must be a positive number");
     }
-    let dir = crate::cli::cases_dir().join("regular");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .with_context(|| format!("reading {}", dir.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+    let mut files: Vec<CaseSource> = crate::bundled::cases()
+        .filter(|(n, _)| n.starts_with("regular/"))
+        .filter_map(|(n, _)| CaseSource::bundled(n))
         .collect();
-    files.sort();
     if !only.is_empty() {
-        files.retain(|p| {
-            let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+        files.retain(|src| {
+            let CaseSource::Bundled(n, _) = src else {
+                return false;
+            };
+            let stem = n.trim_start_matches("regular/").trim_end_matches(".toml");
             only.iter().any(|o| o.eq_ignore_ascii_case(stem))
         });
         if files.is_empty() {
@@ -852,7 +854,7 @@ pub fn report_table(
     let started = Instant::now();
     let mut rows: Vec<(String, Result<Comparison, String>, u32, u32)> = Vec::new();
     for f in &files {
-        let case = Case::load(f, &[])?;
+        let case = f.load(&[])?;
         let paper = case.sph.as_ref().map_or(0.0, |s| s.resolution).round() as u32;
         let r = table_resolution(
             scale * paper as Real,

@@ -186,8 +186,11 @@ pub fn packet(
     threads: usize,
     resolutions: &[u32],
 ) -> Result<()> {
-    let path = crate::cli::cases_dir().join("packet.toml");
-    let case = Case::load(&path, &[]).with_context(|| format!("loading {}", path.display()))?;
+    let source =
+        crate::bundled::CaseSource::bundled("packet.toml").context("the bundled packet")?;
+    let case = source
+        .load(&[])
+        .with_context(|| format!("loading {}", source.display()))?;
     let runs_dir = out.join("runs");
     std::fs::create_dir_all(&runs_dir)?;
     let ts = case.time_scale();
@@ -575,7 +578,7 @@ pub fn packet(
     let _ = writeln!(md, "\nFigures: `figures/probe_P*.png` (Fig. 13), `figures/surface_at_plunge.png` (Fig. 15 left: {when}), {vort_note}.");
     write_atomic(&out.join("packet.md"), md.as_bytes())?;
     write_atomic(&out.join("packet.csv"), csv.as_bytes())?;
-    println!("{}", out.join("packet.md").display());
+    outln!("{}", out.join("packet.md").display());
     Ok(())
 }
 

@@ -16,35 +16,17 @@ use crate::plot::{line_figure, Series};
 
 /// The bundled cases: (name relative to cases/, description).
 pub fn bundled_cases() -> Result<Vec<(String, String)>> {
-    let dir = crate::cli::cases_dir();
-    let mut files = Vec::new();
-    let mut stack = vec![dir.clone()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).with_context(|| format!("reading {}", d.display()))? {
-            let p = e?.path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if p.extension().is_some_and(|x| x == "toml") {
-                files.push(p);
-            }
-        }
-    }
-    files.sort();
-    let mut out = Vec::new();
-    for p in files {
-        let name = p
-            .strip_prefix(&dir)
-            .unwrap_or(&p)
-            .with_extension("")
-            .display()
-            .to_string();
-        let desc = match Case::load(&p, &[]) {
-            Ok(c) => c.description,
-            Err(e) => format!("(invalid: {e})"),
-        };
-        out.push((name, desc));
-    }
-    Ok(out)
+    Ok(crate::bundled::cases()
+        .map(|(n, _)| {
+            let name = n.trim_end_matches(".toml").to_owned();
+            let desc = match crate::bundled::CaseSource::bundled(n).map(|s| s.load(&[])) {
+                Some(Ok(c)) => c.description,
+                Some(Err(e)) => format!("(invalid: {e})"),
+                None => String::new(),
+            };
+            (name, desc)
+        })
+        .collect())
 }
 
 /// Derived quantities of a case, as `nwt check` prints them.
@@ -280,7 +262,8 @@ pub fn standing_wave_case(
     periods: Real,
     overrides: &[String],
 ) -> Result<Case> {
-    let path = crate::cli::cases_dir().join("standing_wave.toml");
+    let source = crate::bundled::CaseSource::bundled("standing_wave.toml")
+        .context("the bundled standing wave")?;
     let dx = 1.0 / resolution as Real;
     let omega = theory::omega_from_wavelength(1.0, 1.0, 9.81);
     let t_end = periods * 2.0 * PI / omega;
@@ -291,7 +274,7 @@ pub fn standing_wave_case(
         "output.snapshots=[]".to_owned(),
     ];
     set.extend_from_slice(overrides);
-    Ok(Case::load(&path, &set)?)
+    Ok(source.load(&set)?)
 }
 
 fn run_standing(
@@ -525,7 +508,7 @@ pub fn standing_wave(
     let _ = writeln!(md, "![Fig. 2](fig2_kinetic_energy_amplitude.png)\n\n![Fig. 3](fig3_kinetic_energy_resolution.png)");
     write_atomic(&out.join("beta.csv"), table.as_bytes())?;
     write_atomic(&out.join("README.md"), md.as_bytes())?;
-    println!("{md}");
+    outln!("{md}");
     Ok(())
 }
 
@@ -752,7 +735,7 @@ pub fn bench(particles: usize, steps: u64, pool: &rayon::ThreadPool, threads: us
         }
         let el = t0.elapsed().as_secs_f64();
         let per = 1e6 * el / (steps as Real * n as Real);
-        println!(
+        outln!(
             "nwt bench: {n} fluid particles, {} ghosts, {:.1} neighbours per particle (within the support), {steps} RK4 steps, {threads} threads: \
              {:.3} s; {per:.3} us per particle per RK4 step, {:.3} us per particle per force evaluation; {} neighbour searches",
             solver.eval.ghosts.len(),

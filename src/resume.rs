@@ -136,7 +136,7 @@ pub fn run_controlled(
         }
     };
     if ctl.verbose {
-        println!("{}", crate::report::closing_paragraph(&summary, out));
+        outln!("{}", crate::report::closing_paragraph(&summary, out));
     }
     if summary.status == "stopped: interrupted" {
         eprintln!(

@@ -128,7 +128,8 @@ impl Row {
 
 /// Loads the case of a run with its overrides (the same rules as `nwt run`).
 pub fn load_case(run: &ExtremeRun) -> Result<Case> {
-    let path = crate::cli::cases_dir().join(run.file);
+    let source = crate::bundled::CaseSource::bundled(run.file.trim_start_matches("cases/"))
+        .with_context(|| format!("{}: not a bundled case", run.file))?;
     let mut set: Vec<String> = run.set.iter().map(|s| (*s).to_owned()).collect();
     if let Some(r) = run.resolution {
         set.push(match run.solver {
@@ -136,13 +137,14 @@ pub fn load_case(run: &ExtremeRun) -> Result<Case> {
             _ => format!("sph.resolution={r}"),
         });
     }
-    let mut case =
-        Case::load(&path, &set).with_context(|| format!("loading {}", path.display()))?;
+    let mut case = source
+        .load(&set)
+        .with_context(|| format!("loading {}", source.display()))?;
     if let Some(t) = run.t_end {
         case.output.t_end = t;
         // Free-surface snapshots at half the time and at the end (checked for NaN).
         case.output.snapshots = vec![0.5 * t, t];
-        case.validate(&path.display().to_string())?;
+        case.validate(&source.display())?;
     }
     Ok(case)
 }
@@ -418,6 +420,6 @@ pub fn report(out: &Path, pool: &rayon::ThreadPool, threads: usize) -> Result<()
     write_tables(&rows, out, start.elapsed().as_secs_f64(), threads)?;
     // The runs' outputs stay out of version control.
     write_atomic(&out.join(".gitignore"), b"runs/\n")?;
-    println!("{}", out.join("README.md").display());
+    outln!("{}", out.join("README.md").display());
     Ok(())
 }

@@ -125,7 +125,7 @@ pub type PlannedRun = (String, Vec<(String, String)>, Case);
 /// What a sweep runs.
 pub struct SweepPlan {
     /// The case file.
-    pub case: PathBuf,
+    pub case: crate::bundled::CaseSource,
     /// Solver of every run.
     pub solver: SolverChoice,
     /// The axes.
@@ -142,7 +142,7 @@ impl SweepPlan {
         let mut out = Vec::new();
         for (i, params) in cross_product(&self.axes).into_iter().enumerate() {
             let set = overrides(&self.fixed, &params, self.solver);
-            let mut case = Case::load(&self.case, &set).map_err(|e| e.to_string())?;
+            let mut case = self.case.load(&set).map_err(|e| e.to_string())?;
             if let Some(t) = self.t_end {
                 case.output.t_end = t;
                 case.output.snapshots.retain(|&s| s <= t);

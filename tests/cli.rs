@@ -170,6 +170,98 @@ fn list_and_check() {
     assert!(v.get("warnings").is_some());
 }
 
+/// A reader that stops reading (`nwt check standing_wave | head -1`) ends the program
+/// quietly: exit 0, no panic on the broken pipe. The pipe's read end is closed before
+/// the program starts, so every write to stdout fails.
+#[test]
+fn a_closed_stdout_pipe_ends_the_program_quietly() {
+    for args in [&["check", "standing_wave"][..], &["list"][..]] {
+        let (reader, writer) = std::io::pipe().expect("pipe");
+        drop(reader);
+        let st = nwt().args(args).stdout(writer).output().expect("runs");
+        let err = String::from_utf8_lossy(&st.stderr);
+        assert!(
+            st.status.success() && !err.contains("panicked"),
+            "{args:?}: {:?} {err}",
+            st.status
+        );
+    }
+}
+
+/// A copy of the binary, away from the source tree (as `cargo install` or a copied
+/// binary is), lists and runs the bundled cases; a file of the user's named like a
+/// bundled case is the one that runs.
+#[test]
+fn a_copied_binary_lists_and_runs_the_bundled_cases() {
+    let dir = scratch("away");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let bin = dir.join("nwt");
+    std::fs::copy(env!("CARGO_BIN_EXE_nwt"), &bin).expect("copy");
+    let away = |args: &[&str]| {
+        Command::new(&bin)
+            .args(args)
+            .current_dir(&dir)
+            .output()
+            .expect("runs")
+    };
+    let st = away(&["list"]);
+    let listed = String::from_utf8_lossy(&st.stdout).to_string();
+    assert!(
+        st.status.success() && listed.contains("bundled"),
+        "{listed}"
+    );
+    for name in [
+        "standing_wave",
+        "packet",
+        "regular/dw_01",
+        "extreme/dw_04_breaking",
+    ] {
+        assert!(listed.contains(name), "{name} not listed: {listed}");
+    }
+    let st = away(&[
+        "run",
+        "standing_wave",
+        "--resolution",
+        "10",
+        "--t-end",
+        "0.05",
+        "--out",
+        "sw",
+    ]);
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let summary = std::fs::read_to_string(dir.join("sw").join("summary.json")).expect("summary");
+    assert!(summary.contains("\"standing_wave\""), "{summary}");
+    // The user's own standing_wave.toml (a 2 m tank) wins over the bundled one.
+    let text = include_str!("../cases/standing_wave.toml").replace("length = 1.0", "length = 2.0");
+    let length = |case: &str| {
+        let st = away(&["check", case, "--json"]);
+        assert!(
+            st.status.success(),
+            "{}",
+            String::from_utf8_lossy(&st.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&st.stdout).expect("json");
+        v["length"].as_f64().expect("length")
+    };
+    assert_eq!(
+        length("standing_wave"),
+        1.0,
+        "the bundled case without a file of the user's"
+    );
+    std::fs::write(dir.join("standing_wave.toml"), text).expect("write");
+    assert_eq!(length("standing_wave.toml"), 2.0, "the user's file");
+    assert_eq!(
+        length("standing_wave"),
+        2.0,
+        "the user's file, by the bundled name"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Every malformed or impossible case under tests/bad_input/ gives one line on
 /// stderr naming the file and what its first-line comment `# expect: ...` says
 /// (the field, or the line:column toml gives), exit status 2, and writes nothing.

@@ -294,7 +294,7 @@ impl Simulation {
                 y: p.y,
             });
         }
-        if self.regrid_every > 0 && self.steps % self.regrid_every as u64 == 0 {
+        if self.regrid_every > 0 && self.steps.is_multiple_of(self.regrid_every as u64) {
             match &self.front {
                 Some(f) => {
                     let (nodes, phi) =
@@ -306,7 +306,7 @@ impl Simulation {
                 None => surface::regrid(&mut next.nodes, &mut next.phi),
             }
         }
-        if self.smooth_every > 0 && self.steps % self.smooth_every as u64 == 0 {
+        if self.smooth_every > 0 && self.steps.is_multiple_of(self.smooth_every as u64) {
             let mut xs: Vec<Real> = next.nodes.iter().map(|p| p.x).collect();
             let mut ys: Vec<Real> = next.nodes.iter().map(|p| p.y).collect();
             use surface::WallSymmetry::{Even, Linear};

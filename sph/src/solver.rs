@@ -478,7 +478,7 @@ impl Solver {
     /// particles as any neighbour does; a particle that leaves the buffer is fluid
     /// from then on, with the velocity and density it had.
     pub fn step_with(&mut self, p: Option<&dyn Prescribed>) {
-        if self.steps % self.sort_every == 0 {
+        if self.steps.is_multiple_of(self.sort_every) {
             self.sort_particles();
         }
         let (t, dt) = (self.t, self.dt);
@@ -592,7 +592,7 @@ impl Solver {
     /// particles and rebuilding the neighbour lists, so a solver restored from this
     /// state takes bit for bit the same steps as this one.
     pub fn at_rebuild(&self) -> bool {
-        self.steps % self.sort_every == 0
+        self.steps.is_multiple_of(self.sort_every)
     }
 
     /// Writes the state a resumed run needs (time, particles, masses, ids, work) into a checkpoint.

@@ -40,7 +40,7 @@ fn run_standing(
     let (mut t, mut e, mut eta) = (vec![], vec![], vec![]);
     let every = 2;
     while s.t < t_end {
-        if s.steps % every == 0 {
+        if s.steps.is_multiple_of(every) {
             t.push(s.t);
             e.push(s.kinetic_energy());
             let probe = sph::probes::ProbeField::new(

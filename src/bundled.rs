@@ -1,0 +1,120 @@
+//! The bundled cases, compiled into the binary (see build.rs), and where a case
+//! argument comes from: a file of the user's, which always wins, or a bundled name.
+
+use std::path::{Path, PathBuf};
+
+use tank::case::{Case, CaseError};
+
+include!(concat!(env!("OUT_DIR"), "/bundled_cases.rs"));
+
+/// The text of a bundled file by its path relative to cases/ (e.g. "regular/dw_01.toml").
+pub fn file(name: &str) -> Option<&'static str> {
+    FILES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// The bundled case files: (path relative to cases/, text), sorted by path.
+pub fn cases() -> impl Iterator<Item = (&'static str, &'static str)> {
+    FILES
+        .iter()
+        .filter(|(n, _)| n.ends_with(".toml"))
+        .map(|(n, t)| (*n, *t))
+}
+
+/// Where a case comes from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum CaseSource {
+    /// A file on disk.
+    File(PathBuf),
+    /// A bundled case: its path relative to cases/ and its text.
+    Bundled(&'static str, &'static str),
+}
+
+impl CaseSource {
+    /// Resolves a case argument: an existing file (the argument, or it with ".toml"),
+    /// else the name of a bundled case ("standing_wave", "dw_01",
+    /// "extreme/dw_04_breaking", with or without ".toml"), else the argument as a path
+    /// (which then fails to load with the path named).
+    pub fn resolve(arg: &str) -> Self {
+        let p = PathBuf::from(arg);
+        if p.exists() {
+            return Self::File(p);
+        }
+        let with_ext = PathBuf::from(format!("{arg}.toml"));
+        if !arg.ends_with(".toml") && with_ext.is_file() {
+            return Self::File(with_ext);
+        }
+        let stem = arg.strip_suffix(".toml").unwrap_or(arg);
+        for cand in [format!("{stem}.toml"), format!("regular/{stem}.toml")] {
+            if let Some(text) = file(&cand) {
+                let name = FILES
+                    .iter()
+                    .find(|(n, _)| *n == cand)
+                    .map(|(n, _)| *n)
+                    .unwrap_or("case");
+                return Self::Bundled(name, text);
+            }
+        }
+        Self::File(p)
+    }
+
+    /// A bundled case by its path relative to cases/.
+    pub fn bundled(name: &str) -> Option<Self> {
+        FILES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(n, t)| Self::Bundled(n, t))
+    }
+
+    /// The name errors give: the file's path, or "bundled case <path>".
+    pub fn display(&self) -> String {
+        match self {
+            Self::File(p) => p.display().to_string(),
+            Self::Bundled(n, _) => format!("bundled case {n}"),
+        }
+    }
+
+    /// Loads and validates the case with `overrides` applied (as `Case::load`).
+    pub fn load(&self, overrides: &[String]) -> Result<Case, CaseError> {
+        match self {
+            Self::File(p) => Case::load(p, overrides),
+            Self::Bundled(n, text) => {
+                let file = self.display();
+                let mut case = Case::parse(text, &file, overrides)?;
+                if case.name.is_empty() {
+                    case.name = Path::new(n)
+                        .file_stem()
+                        .map_or_else(|| "case".into(), |s| s.to_string_lossy().into_owned());
+                }
+                case.validate(&file)?;
+                Ok(case)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_bundled_case_is_found_by_name_and_loads() {
+        let names: Vec<&str> = cases().map(|(n, _)| n).collect();
+        assert!(names.contains(&"standing_wave.toml") && names.contains(&"regular/dw_01.toml"));
+        for n in names {
+            let src = CaseSource::bundled(n).expect("listed");
+            src.load(&[]).unwrap_or_else(|e| panic!("{n}: {e}"));
+        }
+        assert!(matches!(
+            CaseSource::resolve("dw_01"),
+            CaseSource::Bundled("regular/dw_01.toml", _)
+        ));
+        assert!(matches!(
+            CaseSource::resolve("extreme/dw_04_breaking"),
+            CaseSource::Bundled("extreme/dw_04_breaking.toml", _)
+        ));
+        assert!(matches!(
+            CaseSource::resolve("no_such_case"),
+            CaseSource::File(_)
+        ));
+    }
+}
