@@ -79,6 +79,9 @@ enum Command {
         /// Write the full solver state to checkpoint.bin every T seconds of simulated time (see `nwt resume`).
         #[arg(long, value_name = "T")]
         checkpoint_every: Option<f64>,
+        /// Refuse the run if its estimated wall time (`nwt check`) is above S seconds.
+        #[arg(long, value_name = "S")]
+        max_wall_time: Option<f64>,
     },
     /// Continue a run that was killed or interrupted from its last checkpoint (DIR/checkpoint.bin).
     Resume {
@@ -140,7 +143,7 @@ enum Command {
         /// Which report.
         #[arg(value_enum)]
         which: ReportKind,
-        /// Output directory (default reports/<which>).
+        /// Output directory (default out/reports/<which>; the committed reports are regenerated with --out reports/<which>).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Threads (default: all cores).
@@ -271,6 +274,14 @@ fn pool(threads: Option<usize>) -> Result<(rayon::ThreadPool, usize)> {
     Ok((p, n))
 }
 
+fn advice_solver(solver: SolverChoice) -> tank::advice::Solver {
+    match solver {
+        SolverChoice::Sph => tank::advice::Solver::Sph,
+        SolverChoice::Bem => tank::advice::Solver::Bem,
+        SolverChoice::Coupled => tank::advice::Solver::Coupled,
+    }
+}
+
 /// Prints an error on one line and returns the bad-input status.
 fn bad_input(e: impl std::fmt::Display) -> ExitCode {
     eprintln!("error: {e}");
@@ -343,6 +354,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             vtk_every,
             vtk_ghosts,
             checkpoint_every,
+            max_wall_time,
         } => {
             let case =
                 match load(&case, &set, resolution, solver).and_then(|c| with_t_end(c, t_end)) {
@@ -394,6 +406,25 @@ fn run(cli: Cli) -> Result<ExitCode> {
             if let Some(why) = scene_error {
                 return Ok(bad_input(format!("--solver {}: {why}", solver.name())));
             }
+            if let Some(s) = max_wall_time {
+                if !(s.is_finite() && s > 0.0) {
+                    return Ok(bad_input(format!(
+                        "--max-wall-time {s}: must be a positive number of seconds"
+                    )));
+                }
+            }
+            let advice = crate::report::advise(&case, advice_solver(solver));
+            let bounds = tank::limits::Bounds {
+                memory: crate::report::machine_memory(),
+                wall_time: max_wall_time,
+                vtk_every,
+            };
+            if let Some(why) = tank::limits::refusals(&case, &advice, &bounds).first() {
+                return Ok(bad_input(format!("{}: {why}", case.name)));
+            }
+            if let Some(l) = tank::limits::long_run(&advice) {
+                eprintln!("caution: {l}");
+            }
             if out.is_dir() && force {
                 for f in RUN_OUTPUTS {
                     let p = out.join(f);
@@ -439,21 +470,32 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 );
                 let _ = costs;
             }
-            let costs = crate::report::load_calibration();
-            let which = match solver {
-                SolverChoice::Sph => tank::advice::Solver::Sph,
-                SolverChoice::Bem => tank::advice::Solver::Bem,
-                SolverChoice::Coupled => tank::advice::Solver::Coupled,
+            let advice = crate::report::advise(&case, advice_solver(solver));
+            let bounds = tank::limits::Bounds {
+                memory: crate::report::machine_memory(),
+                ..Default::default()
             };
-            let advice = tank::advice::advise(&case, which, costs.as_ref());
+            let refusals = tank::limits::refusals(&case, &advice, &bounds);
             if json {
-                outln!("{}", serde_json::to_string_pretty(&advice)?);
+                let mut v = serde_json::to_value(&advice)?;
+                v["refusals"] = serde_json::json!(refusals);
+                outln!("{}", serde_json::to_string_pretty(&v)?);
             } else {
                 out!("{}", crate::report::describe(&case, solver));
                 outln!();
                 out!("{}", tank::advice::render_table(&advice));
+                if let Some(l) = tank::limits::long_run(&advice) {
+                    outln!("caution: {l}");
+                }
+                for r in &refusals {
+                    outln!("refused: {r}");
+                }
             }
-            Ok(ExitCode::SUCCESS)
+            Ok(if refusals.is_empty() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(EXIT_BAD_INPUT)
+            })
         }
         Command::List => {
             outln!(
@@ -479,7 +521,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let (pool, n) = pool(threads)?;
             match which {
                 ReportKind::StandingWave => {
-                    let out = out.unwrap_or_else(|| PathBuf::from("reports/standing-wave"));
+                    let out = out.unwrap_or_else(|| PathBuf::from("out/reports/standing-wave"));
                     crate::report::standing_wave(&out, &pool, n, max_resolution, periods)?;
                 }
                 ReportKind::Table => {
@@ -488,7 +530,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
                             "--scale {scale}: must be a positive number"
                         )));
                     }
-                    let out = out.unwrap_or_else(|| PathBuf::from("reports/table"));
+                    let out = out.unwrap_or_else(|| PathBuf::from("out/reports/table"));
                     crate::compare::report_table(
                         scale,
                         min_resolution.max(4),
@@ -500,11 +542,11 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     )?;
                 }
                 ReportKind::Stability => {
-                    let out = out.unwrap_or_else(|| PathBuf::from("reports/stability"));
+                    let out = out.unwrap_or_else(|| PathBuf::from("out/reports/stability"));
                     crate::stability::report(&out, &pool, n)?;
                 }
                 ReportKind::Packet => {
-                    let out = out.unwrap_or_else(|| PathBuf::from("reports/packet"));
+                    let out = out.unwrap_or_else(|| PathBuf::from("out/reports/packet"));
                     let res: Vec<u32> = [25, 50, 100, 200]
                         .into_iter()
                         .filter(|&r| r <= max_resolution)

@@ -454,7 +454,7 @@ fn write_comparison(
         let _ = write!(csv, ",eps_R_{n}");
     }
     csv.push('\n');
-    let status = |s: &Summary| s.status.replace(',', ";");
+    let status = |s: &Summary| crate::report::csv_text(&s.status);
     let _ = write!(
         csv,
         "bem,{},,,,,{},{},{:e},{},{:.3},{},{},",
@@ -948,14 +948,14 @@ fn write_table(
                     ss.particles.unwrap_or(0),
                     ss.steps,
                     ss.wall_time,
-                    ss.status.replace(',', ";"),
+                    crate::report::csv_text(&ss.status),
                     s.eps_surface,
                     mean,
                     b.resolution,
                     b.nodes.unwrap_or(0),
                     b.steps,
                     b.wall_time,
-                    b.status.replace(',', ";"),
+                    crate::report::csv_text(&b.status),
                     c.biesel_height,
                     c.bem_heights.get(p5).copied().unwrap_or(Real::NAN) / c.biesel_height,
                     s.heights.get(p5).copied().unwrap_or(Real::NAN) / c.biesel_height,

@@ -629,6 +629,68 @@ pub fn calibration_path() -> std::path::PathBuf {
     home.join(".cache").join("nwt").join("calibration.json")
 }
 
+/// The costs of a 2-core AMD EPYC (BENCHMARKS.md: the SPH's real run on 2 threads, the
+/// BEM step fitted to the packet's runs on one), for estimates on a machine that has
+/// not been calibrated.
+pub fn reference_costs() -> tank::advice::Costs {
+    tank::advice::Costs {
+        us_per_particle_step: 3.2,
+        us_per_bem_step_per_node2: 0.1,
+        us_per_bem_step_per_node3: 3.2e-4,
+        bytes_per_particle: sph::evaluator::BYTES_PER_PARTICLE,
+        bytes_per_bem_node2: 16.0,
+        threads: 2,
+    }
+}
+
+/// The note of an estimate made with [`reference_costs`].
+pub const REFERENCE_COSTS_NOTE: &str =
+    "at a 2-core AMD EPYC's costs; nwt check --calibrate measures this machine's";
+
+/// The advice on `case` with this machine's calibration, or the reference costs
+/// (and their note) if it has none; the memory per particle is the code's own.
+pub fn advise(case: &Case, solver: tank::advice::Solver) -> tank::advice::Advice {
+    match load_calibration() {
+        Some(mut c) => {
+            if !(c.bytes_per_particle.is_finite() && c.bytes_per_particle > 0.0) {
+                c.bytes_per_particle = sph::evaluator::BYTES_PER_PARTICLE;
+            }
+            tank::advice::advise(case, solver, Some(&c))
+        }
+        None => {
+            let mut a = tank::advice::advise(case, solver, Some(&reference_costs()));
+            if a.cost.note.is_none() {
+                a.cost.note = Some(REFERENCE_COSTS_NOTE.to_owned());
+            }
+            a
+        }
+    }
+}
+
+/// One text field of a CSV row as RFC 4180 (and the csv crate) quote it: unchanged if
+/// it holds no comma, quote or line break, else in double quotes with quotes doubled.
+pub fn csv_text(s: &str) -> String {
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    // Writing to memory cannot fail; an empty field is the fallback all the same.
+    if w.write_record([s]).is_err() {
+        return String::new();
+    }
+    let bytes = w.into_inner().unwrap_or_default();
+    String::from_utf8_lossy(&bytes)
+        .trim_end_matches('\n')
+        .to_owned()
+}
+
+/// The machine's memory (bytes): MemTotal of /proc/meminfo, if readable.
+pub fn machine_memory() -> Option<Real> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kb: Real = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
+
 /// The stored calibration, if any (unknown figures are stored as -1).
 pub fn load_calibration() -> Option<tank::advice::Costs> {
     let text = std::fs::read_to_string(calibration_path()).ok()?;
@@ -747,4 +809,29 @@ pub fn bench(particles: usize, steps: u64, pool: &rayon::ThreadPool, threads: us
         Ok(())
     })?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::csv_text;
+
+    /// RFC 4180: a field with a comma or a quote is quoted, quotes doubled; the csv
+    /// crate's reader gives the text back unchanged.
+    #[test]
+    fn text_fields_are_quoted_and_read_back_unchanged() {
+        assert_eq!(csv_text("completed"), "completed");
+        assert_eq!(
+            csv_text("stopped: at x/H = 1.8, t = 2"),
+            "\"stopped: at x/H = 1.8, t = 2\""
+        );
+        assert_eq!(csv_text("a \"b\""), "\"a \"\"b\"\"\"");
+        let text = "stopped: unstable at t = 1.1 s, particle 3 \"x\"";
+        let row = format!("1,{},2\n", csv_text(text));
+        let mut r = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(row.as_bytes());
+        let rec = r.records().next().expect("a row").expect("parses");
+        assert_eq!(&rec[1], text);
+        assert_eq!(rec.len(), 3);
+    }
 }

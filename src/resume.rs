@@ -5,6 +5,7 @@
 //! series back to the checkpoint and goes on, so that the outputs are those of an
 //! uninterrupted run, bit for bit.
 
+use std::io::IsTerminal as _;
 use std::path::Path;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -78,11 +79,16 @@ pub fn run_controlled(
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let t_end = case.output.t_end;
-    let b = bar.clone();
-    let progress: Box<dyn Fn(f64) + Send + Sync> = Box::new(move |t| {
-        b.set_position((1000.0 * t / t_end) as u64);
-        b.set_message(format!("{t:.3} s"));
-    });
+    let progress: Box<dyn Fn(f64) + Send + Sync> = if std::io::stderr().is_terminal() {
+        let b = bar.clone();
+        Box::new(move |t| {
+            b.set_position((1000.0 * t / t_end) as u64);
+            b.set_message(format!("{t:.3} s"));
+        })
+    } else {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+        batch_progress(t_end)
+    };
     let flag = interrupt_flag();
     let interrupted = move || flag.load(Ordering::SeqCst);
     let summary = match solver {
@@ -205,4 +211,47 @@ pub fn resume(dir: &Path, threads: Option<usize>) -> Result<ExitCode> {
             verbose: true,
         },
     )
+}
+
+/// Progress for a batch job (stderr not a terminal, e.g. a SLURM log): one line at
+/// every 5% of the simulated time and at least every minute, with t, the steps taken
+/// by this process, the wall time and the estimated time to the end.
+fn batch_progress(t_end: f64) -> Box<dyn Fn(f64) + Send + Sync> {
+    struct State {
+        start: Option<(std::time::Instant, f64)>,
+        steps: u64,
+        next_fraction: f64,
+        last_line: std::time::Instant,
+    }
+    let state = std::sync::Mutex::new(State {
+        start: None,
+        steps: 0,
+        next_fraction: 0.05,
+        last_line: std::time::Instant::now(),
+    });
+    Box::new(move |t| {
+        let Ok(mut s) = state.lock() else { return };
+        let now = std::time::Instant::now();
+        let (t0, ts) = *s.start.get_or_insert((now, t));
+        s.steps += 1;
+        let fraction = t / t_end;
+        if fraction + 1e-12 < s.next_fraction && now.duration_since(s.last_line).as_secs() < 60 {
+            return;
+        }
+        while s.next_fraction <= fraction + 1e-12 {
+            s.next_fraction += 0.05;
+        }
+        s.last_line = now;
+        let wall = now.duration_since(t0).as_secs_f64();
+        let eta = if t > ts {
+            format!("{:.0} s", wall * (t_end - t) / (t - ts))
+        } else {
+            "unknown".to_owned()
+        };
+        eprintln!(
+            "progress: t = {t:.4} s of {t_end:.4} s ({:.0}%), {} steps, wall {wall:.0} s, ETA {eta}",
+            100.0 * fraction,
+            s.steps
+        );
+    })
 }

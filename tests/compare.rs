@@ -11,22 +11,23 @@ fn scratch(name: &str) -> PathBuf {
     d
 }
 
-/// Rows of a CSV as maps from the header's names to the fields.
+/// Rows of a CSV as maps from the header's names to the fields (quoted fields as
+/// the csv crate reads them).
 fn rows(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
+    let mut r = csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let header: Vec<String> = r
+        .headers()
         .expect("header")
-        .split(',')
+        .iter()
         .map(str::to_owned)
         .collect();
-    lines
-        .map(|l| {
+    r.records()
+        .map(|rec| {
+            let rec = rec.expect("a CSV row");
             header
                 .iter()
                 .cloned()
-                .zip(l.split(',').map(str::to_owned))
+                .zip(rec.iter().map(str::to_owned))
                 .collect()
         })
         .collect()

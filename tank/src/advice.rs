@@ -1485,7 +1485,14 @@ pub fn render_table(advice: &Advice) -> String {
             let threads = c
                 .threads
                 .map_or(String::new(), |t| format!(" with {t} threads"));
-            row("estimated wall time", format!("{}{threads}", duration(t)));
+            let note = c
+                .note
+                .as_deref()
+                .map_or(String::new(), |n| format!(" ({n})"));
+            row(
+                "estimated wall time",
+                format!("{}{threads}{note}", duration(t)),
+            );
             row("estimated memory", bytes(m));
         }
         _ => row(

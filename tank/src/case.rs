@@ -11,6 +11,14 @@ use serde::{Deserialize, Serialize};
 use crate::math::{Real, PI};
 use crate::theory;
 
+/// The shortest wave a wave maker may make, lambda/H (kH = 63: deep water many times
+/// over; shorter waves overflow the transfer functions).
+pub const MIN_WAVELENGTH_DEPTH: Real = 0.1;
+/// The longest, lambda/H (and the longest period T sqrt(g/H)).
+pub const MAX_WAVELENGTH_DEPTH: Real = 1e4;
+/// The period of the shortest wave, T sqrt(g/H) = sqrt(2 pi 0.1) in deep water.
+pub const MIN_PERIOD_ND: Real = 0.79;
+
 /// A whole case: the tank, what moves in it, how to solve it and what to write.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -734,7 +742,7 @@ impl Case {
         let bad = |field: &str, value: Real, reason: &str| CaseError::Invalid {
             file: file.to_owned(),
             field: field.to_owned(),
-            value: format!("{value}"),
+            value: crate::math::show(value),
             reason: reason.to_owned(),
         };
         let finite_pos = |field: &str, v: Real| -> Result<(), CaseError> {
@@ -744,11 +752,26 @@ impl Case {
                 Ok(())
             }
         };
+        // Physical constants within any real tank (a wide margin either side), so
+        // that a slip of magnitude is refused before it becomes a count of steps or
+        // particles that no machine can run.
+        let physical = |field: &str, v: Real, lo: Real, hi: Real, unit: &str| {
+            finite_pos(field, v)?;
+            if v < lo || v > hi {
+                Err(bad(
+                    field,
+                    v,
+                    &format!("outside [{lo:e}, {hi:e}] {unit}, the range of any real tank"),
+                ))
+            } else {
+                Ok(())
+            }
+        };
         let t = &self.tank;
-        finite_pos("tank.depth", t.depth)?;
-        finite_pos("tank.length", t.length)?;
-        finite_pos("tank.gravity", t.gravity)?;
-        finite_pos("tank.density", t.density)?;
+        physical("tank.depth", t.depth, 1e-3, 1e4, "m")?;
+        physical("tank.length", t.length, 1e-3, 1e6, "m")?;
+        physical("tank.gravity", t.gravity, 0.1, 100.0, "m/s^2")?;
+        physical("tank.density", t.density, 1.0, 1e5, "kg/m^3")?;
         if let Some(f) = t.freeboard {
             finite_pos("tank.freeboard", f)?;
         }
@@ -792,8 +815,27 @@ impl Case {
                         reason: "give the wavelength (m) or the period (s)".into(),
                     })
                 }
-                (Some(l), None) => finite_pos(&format!("{name}.wavelength"), l)?,
-                (None, Some(p)) => finite_pos(&format!("{name}.period"), p)?,
+                (Some(l), None) => {
+                    finite_pos(&format!("{name}.wavelength"), l)?;
+                    if !(MIN_WAVELENGTH_DEPTH..=MAX_WAVELENGTH_DEPTH).contains(&(l / h)) {
+                        return Err(bad(
+                            &format!("{name}.wavelength"),
+                            l,
+                            &format!("lambda/H must lie in [{MIN_WAVELENGTH_DEPTH}, {MAX_WAVELENGTH_DEPTH:e}]"),
+                        ));
+                    }
+                }
+                (None, Some(p)) => {
+                    finite_pos(&format!("{name}.period"), p)?;
+                    let tn = p * (t.gravity / h).sqrt();
+                    if !(MIN_PERIOD_ND..=MAX_WAVELENGTH_DEPTH).contains(&tn) {
+                        return Err(bad(
+                            &format!("{name}.period"),
+                            p,
+                            &format!("T sqrt(g/H) must lie in [{MIN_PERIOD_ND}, {MAX_WAVELENGTH_DEPTH:e}] (lambda/H from {MIN_WAVELENGTH_DEPTH})"),
+                        ));
+                    }
+                }
             }
             let tau = w.ramp();
             if !tau.is_finite() || tau < 0.0 {
@@ -860,6 +902,13 @@ impl Case {
                     "H/dx must be at least 4 (dx larger than a quarter of the depth)",
                 ));
             }
+            if s.resolution > 1e6 {
+                return Err(bad(
+                    "sph.resolution",
+                    s.resolution,
+                    "H/dx must be at most 1e6 (a million particles over the depth)",
+                ));
+            }
             let dx = s.dx(h);
             let nx = t.length / dx;
             if (nx - nx.round()).abs() > 1e-6 * nx.max(1.0) {
@@ -902,7 +951,20 @@ impl Case {
             }
         }
         if let Some(b) = &self.bem {
-            finite_pos("bem.nodes_per_wavelength", b.nodes_per_wavelength)?;
+            if b.nodes_per_wavelength.is_nan() || b.nodes_per_wavelength < 4.0 {
+                return Err(bad(
+                    "bem.nodes_per_wavelength",
+                    b.nodes_per_wavelength,
+                    "at least 4 nodes per wavelength are needed",
+                ));
+            }
+            if b.nodes_per_wavelength > 1e6 {
+                return Err(bad(
+                    "bem.nodes_per_wavelength",
+                    b.nodes_per_wavelength,
+                    "must be at most 1e6",
+                ));
+            }
             finite_pos("bem.steps_per_period", b.steps_per_period)?;
             finite_pos("bem.bottom_coarsening", b.bottom_coarsening)?;
             if !b.beach_length.is_finite() || b.beach_length < 0.0 || b.beach_length >= t.length {
@@ -1199,6 +1261,16 @@ impl Case {
         }
         if !(p.f_max.is_finite() && p.f_max > p.f_min) {
             return Err(bad("f_max", p.f_max.to_string(), "must be above f_min"));
+        }
+        if p.f_max > 1.0 / MIN_PERIOD_ND {
+            return Err(bad(
+                "f_max",
+                crate::math::show(p.f_max),
+                &format!(
+                    "f sqrt(H/g) must be at most {:.3} (lambda/H from {MIN_WAVELENGTH_DEPTH})",
+                    1.0 / MIN_PERIOD_ND
+                ),
+            ));
         }
         if !(p.focus_x.is_finite() && p.focus_x > 0.0 && p.focus_x < len) {
             return Err(bad(

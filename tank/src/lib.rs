@@ -9,6 +9,7 @@
 pub mod advice;
 pub mod case;
 pub mod checkpoint;
+pub mod limits;
 pub mod math;
 pub mod metrics;
 pub mod output;

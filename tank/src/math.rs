@@ -9,3 +9,14 @@ pub type Mat2 = nalgebra::Matrix2<Real>;
 
 /// pi.
 pub const PI: Real = std::f64::consts::PI;
+
+/// A number as a user wrote it, but short at extreme magnitudes: `0.005`, `120`,
+/// `1e300`, `1e-300`, `NaN`, `inf`.
+pub fn show(v: Real) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-4..1e7).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
