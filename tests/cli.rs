@@ -1,4 +1,4 @@
-//! The `nwt` program end to end: outputs of a run (DESIGN section 8), refusal of
+//! The `nwt` program end to end: outputs of a run (docs/design.md section 11), refusal of
 //! bad input with exit status 2 and nothing written, `list` and `check`.
 
 use std::path::PathBuf;

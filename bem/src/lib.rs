@@ -1,4 +1,4 @@
-//! The BEM-MEL solver (DESIGN section 5): fully nonlinear 2D potential flow in a
+//! The BEM-MEL solver (docs/design.md section 8): fully nonlinear 2D potential flow in a
 //! wave tank, boundary elements (straight elements, linear phi and dphi/dn,
 //! double nodes at corners) and a mixed Eulerian-Lagrangian free surface
 //! stepped with RK4 (or Grilli's second-order Taylor series).

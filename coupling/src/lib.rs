@@ -1,4 +1,4 @@
-//! The coupled numerical wave tank (DESIGN section 6): the BEM-MEL carries the
+//! The coupled numerical wave tank (docs/design.md section 9): the BEM-MEL carries the
 //! waves from the paddle to the overlap zone [x_c, x_c + L_o] (and on into an
 //! absorbing beach of its own); the delta-SPH takes over from x_c to the end
 //! wall, where the wave breaks. One-way: the BEM drives the SPH, the SPH's
@@ -7,8 +7,9 @@
 //! * [`overlap`]: the BEM flow sampled on columns, interpolation in space and
 //!   time, the relaxation weight of Jacobsen et al. (2012).
 //! * [`solver`]: [`Coupled`], the two solvers and their synchronization; the
-//!   coupling boundary is a moving wall (the choice and why: see there).
-//! * [`run`]: [`run_case`], the outputs of DESIGN section 8.
+//!   coupling boundary, an inflow/outflow buffer or a moving wall (the two and why:
+//!   see there).
+//! * [`run`]: [`run_case`], the outputs of docs/design.md section 11.
 
 #![warn(missing_docs)]
 

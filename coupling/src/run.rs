@@ -1,4 +1,4 @@
-//! A whole coupled run, writing the outputs of DESIGN section 8.
+//! A whole coupled run, writing the outputs of docs/design.md section 11.
 
 use std::path::Path;
 use std::time::Instant;

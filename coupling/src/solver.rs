@@ -3,8 +3,7 @@
 //!
 //! # The coupling boundary: an inflow/outflow buffer, or a moving wall
 //!
-//! DESIGN section 6 asks for an inflow/outflow buffer and allows a moving wall;
-//! both are here (`coupling.boundary`).
+//! Both are here (`coupling.boundary`; docs/design.md section 9.3).
 //!
 //! **The buffer** (`"buffer"`). The SPH lattice continues left of x_c into a
 //! buffer a kernel support and three spacings wide. Its particles take the BEM's

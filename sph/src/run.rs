@@ -1,4 +1,4 @@
-//! A whole SPH run of a case, writing the outputs of DESIGN section 8:
+//! A whole SPH run of a case, writing the outputs of docs/design.md section 11:
 //! summary.json, probes.csv, energy.csv and surface/<time>.csv.
 
 use std::path::Path;

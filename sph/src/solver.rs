@@ -311,7 +311,7 @@ impl Solver {
             open_left: None,
             next_id: n as u32,
         };
-        // Departure from DESIGN section 4 (m = rho0 dx^2 for all): with the hydrostatic
+        // Not a common mass m = rho0 dx^2 (docs/design.md section 7.1): with the hydrostatic
         // initial density, a common mass would give V = m/rho < dx^2 at depth and an
         // initial lattice that the discrete pressure gradient does not hold in
         // equilibrium (the bottom pressure settles 2 g H/c0^2 above rho g H, 2% at

@@ -1105,8 +1105,8 @@ fn reflection_warning(case: &Case, w: &WaveQuantities, p: &Propagation, out: &mu
         ),
         fix: format!(
             "tank.length = {new_length_text} m (2L - x_probe >= c_g t_end at every probe and at \
-             the paddle){particles}; or output.t_end <= {} s; or an absorbing beach at the far \
-             end (DESIGN section 5; not yet in the case schema)",
+             the paddle){particles}; or output.t_end <= {} s; or, with the BEM, an absorbing \
+             beach at the far end (bem.beach_length)",
             num(t_ok)
         ),
     });
@@ -1153,7 +1153,7 @@ fn breaking_warning(case: &Case, w: &WaveQuantities, out: &mut Vec<Warning>) {
             }
         ),
         reason: "potential flow with a single-valued boundary cannot go past an overturning \
-                 crest (DESIGN section 5: the BEM detects it and stops); Miche (1944): a \
+                 crest (the BEM detects it and stops); Miche (1944): a \
                  progressive wave breaks when H/lambda > 0.142 tanh(kH); the warning starts at \
                  90% of the limit"
             .into(),
@@ -1185,7 +1185,7 @@ fn coupling_warnings(case: &Case, wave: Option<&WaveQuantities>, out: &mut Vec<W
                     num(w.wavelength / h)
                 ),
                 reason: format!(
-                    "the relaxation zone blends the SPH's velocities into the BEM's over L_o; over less than {OVERLAP_WAVELENGTHS_MIN} of a wavelength the weight changes within half a wave and the zone reflects part of it (Jacobsen et al. 2012 use zones of one to two wavelengths; DESIGN section 6)"
+                    "the relaxation zone blends the SPH's velocities into the BEM's over L_o; over less than {OVERLAP_WAVELENGTHS_MIN} of a wavelength the weight changes within half a wave and the zone reflects part of it (Jacobsen et al. 2012 use zones of one to two wavelengths)"
                 ),
                 fix: format!(
                     "coupling.overlap = {} (half a wavelength), moving coupling.x_c = {} if the SPH domain should keep its end",

@@ -1,5 +1,5 @@
 //! The case file: one TOML file per scene, SI units. A case declares only what
-//! its scene has; the runner builds only that (DESIGN section 1).
+//! its scene has; the runner builds only that (docs/design.md section 1).
 //!
 //! Enums are externally tagged (serde's default), so that a TOML error points at
 //! the bad value: `[wavemaker.flap]`, `[initial.standing_wave]`.
@@ -42,10 +42,11 @@ pub struct Case {
     pub output: OutputSpec,
 }
 
-/// The coupled tank, `[coupling]` (DESIGN section 6): the BEM runs from the paddle
-/// to x_c + L_o and on through an absorbing beach of its own; the SPH runs from
-/// x_c to the end wall, its left wall moving with the BEM's depth-averaged flow;
-/// in the overlap [x_c, x_c + L_o] the SPH velocities are relaxed toward the BEM's.
+/// The coupled tank, `[coupling]` (docs/design.md section 9): the BEM runs from the
+/// paddle to x_c + L_o and on through an absorbing beach of its own; the SPH runs from
+/// x_c to the end wall and takes the BEM's flow at its left end through a moving wall
+/// or an inflow/outflow buffer (`boundary`); in the overlap [x_c, x_c + L_o] the SPH
+/// velocities are relaxed toward the BEM's.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CouplingSpec {
@@ -85,7 +86,7 @@ pub struct CouplingSpec {
     /// (see the coupling crate); by default two kernel supports.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_taper: Option<Real>,
-    /// How the SPH domain's left end takes the BEM's flow (DESIGN section 6).
+    /// How the SPH domain's left end takes the BEM's flow (docs/design.md section 9.3).
     #[serde(default)]
     pub boundary: CouplingBoundary,
     /// With the buffer, if set (s): the time constant tau of the mass correction. The

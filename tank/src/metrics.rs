@@ -79,7 +79,7 @@ pub fn l1_difference(f1: &Signal, f2: &Signal, range: Option<(Real, Real)>) -> R
 
 /// The convergence rate C = log(eps_21/eps_32)/log 2, eq. (B.2), written so
 /// that a converging sequence (eps_32 < eps_21) has C > 0. The paper prints the
-/// ratio upside down (DESIGN section 7).
+/// ratio upside down (docs/design.md section 10.1).
 pub fn convergence_rate(eps_21: Real, eps_32: Real) -> Real {
     (eps_21 / eps_32).ln() / 2.0_f64.ln()
 }

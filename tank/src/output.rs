@@ -1,4 +1,4 @@
-//! Output files of a run (DESIGN section 8): whole files written atomically
+//! Output files of a run (docs/design.md section 11): whole files written atomically
 //! (temporary name, fsync, rename), time series appended one whole line at a time
 //! and flushed, so that a killed run never leaves half a file or half a line.
 
@@ -206,7 +206,7 @@ mod tests {
     }
 }
 
-/// The run summary, `summary.json` (DESIGN section 8). Solver-specific figures
+/// The run summary, `summary.json` (docs/design.md section 11). Solver-specific figures
 /// (regridding settings, drifts, ...) go in `extra`, flattened into the same object.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Summary {

@@ -175,7 +175,7 @@ mod tests {
         assert_relative_eq!(biesel_piston(20.0, 1.0), 2.0, max_relative = 1e-6);
     }
 
-    /// The paper's Table 4 strokes reproduce the eps of Tables 1-2 (DESIGN section 4).
+    /// The paper's Table 4 strokes reproduce the eps of Tables 1-2 (docs/design.md section 6.3).
     #[test]
     fn biesel_reproduces_table_eps() {
         // (lambda/H, stroke/H, hinge/H, eps = 2A/H = wave height / H)

@@ -7,7 +7,8 @@ use tank::{theory, Case};
 
 const G: Real = 9.81;
 
-/// One row of the paper's Tables 1-4 (transcribed in ../shared/cases-table.csv).
+/// One row of the paper's Tables 1-4, transcribed from the paper: the case's figures
+/// of Tables 1-3, its wave maker of Table 4, and the tank length L/H = N_p/(H/dx)^2.
 struct Row {
     name: &'static str,
     lambda_h: Real,
@@ -164,7 +165,7 @@ fn table_cases_match_the_paper_resolution_and_damping() {
 /// A/dx of the table cases: the adviser takes A from Biesel's linear transfer
 /// function of the stroke of Table 4, the tables from their eps = 2A/H rounded to two
 /// decimals. So A/dx differs from the table by the ratio of Biesel's height to the
-/// table's eps: within 20% for the deep and intermediate cases (DESIGN section 4),
+/// table's eps: within 20% for the deep and intermediate cases (docs/design.md section 6.3),
 /// except where the rounding of eps alone is larger: DW_07's eps = 0.01 stands for
 /// 0.005 to 0.015, A/dx 0.375 to 1.125, and Biesel gives 1.04 (eps = 0.0139). The
 /// shallow cases are nonlinear (the paper: not close to Biesel; Biesel's A is 63% to
