@@ -129,11 +129,12 @@ pub fn run_controlled(
         }
         SolverChoice::Coupled => {
             // The coupled run has no checkpoint yet: `nwt run` refuses
-            // --checkpoint-every (and --vtk-every) with it; Ctrl-C kills it, and a
-            // killed coupled run keeps its whole files.
+            // --checkpoint-every (and --vtk-every) with it; Ctrl-C stops it at its
+            // next step with its whole files.
             let opts = coupling::RunOptions {
                 threads,
                 progress: Some(progress),
+                interrupted: Some(Box::new(interrupted)),
                 ..Default::default()
             };
             let r = pool.install(|| coupling::run_case(case, &opts, out));
@@ -145,11 +146,19 @@ pub fn run_controlled(
         outln!("{}", crate::report::closing_paragraph(&summary, out));
     }
     if summary.status == "stopped: interrupted" {
-        eprintln!(
-            "interrupted at t = {:.6} s; continue with `nwt resume {}`",
-            summary.t_end,
-            out.display()
-        );
+        if solver == SolverChoice::Coupled {
+            eprintln!(
+                "interrupted at t = {:.6} s; the coupled run has no checkpoint: its outputs up to then are in {}",
+                summary.t_end,
+                out.display()
+            );
+        } else {
+            eprintln!(
+                "interrupted at t = {:.6} s; continue with `nwt resume {}`",
+                summary.t_end,
+                out.display()
+            );
+        }
         return Ok(ExitCode::from(EXIT_INTERRUPTED));
     }
     if summary.status.starts_with("stopped") && summary.status.contains("unstable") {

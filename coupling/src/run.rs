@@ -23,6 +23,9 @@ pub struct RunOptions {
     pub threads: usize,
     /// Called with the simulated time after each SPH step.
     pub progress: Option<Box<dyn Fn(Real) + Send + Sync>>,
+    /// Polled before each step; when it returns true the run stops with status
+    /// "stopped: interrupted", every output written up to then kept.
+    pub interrupted: Option<Box<dyn Fn() -> bool + Send + Sync>>,
 }
 
 /// Runs a case with a `[coupling]` table into `out_dir` (which exists):
@@ -117,6 +120,10 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
             next_particles += 1;
         }
         if t >= t_end - eps_t {
+            break;
+        }
+        if opts.interrupted.as_ref().is_some_and(|f| f()) {
+            status = "stopped: interrupted".to_owned();
             break;
         }
         if let Err(e) = c.step() {

@@ -514,7 +514,7 @@ pub fn advise(case: &Case, solver: Solver, costs: Option<&Costs>) -> Advice {
                         num(whole_resolution(
                             (WAVELENGTH_DX_MIN * case.depth() / w.wavelength)
                                 .max(AMPLITUDE_DX_MIN * case.depth() / w.amplitude),
-                            case.tank.length,
+                            &dx_lengths(case),
                             case.depth()
                         )),
                         num(WAVELENGTH_DX_MIN),
@@ -829,7 +829,7 @@ fn cost_estimate(
 /// The smallest whole H/dx at or above `target` for which the tank length is a whole
 /// number of particle spacings (as the case validation requires), searching up to 20%
 /// above the target; the target rounded up if none is found.
-fn whole_resolution(target: Real, length: Real, depth: Real) -> Real {
+fn whole_resolution(target: Real, lengths: &[Real], depth: Real) -> Real {
     if !known(target) {
         return target;
     }
@@ -838,10 +838,22 @@ fn whole_resolution(target: Real, length: Real, depth: Real) -> Real {
     (0..=tries)
         .map(|i| start + Real::from(i))
         .find(|&r| {
-            let n = length * r / depth;
-            (n - n.round()).abs() <= 1e-6 * n.max(1.0)
+            lengths.iter().all(|&length| {
+                let n = length * r / depth;
+                (n - n.round()).abs() <= 1e-6 * n.max(1.0)
+            })
         })
         .unwrap_or(start)
+}
+
+/// The lengths that the case validation requires to be whole numbers of dx: the
+/// tank, and the coupled tank's x_c.
+fn dx_lengths(case: &Case) -> Vec<Real> {
+    let mut l = vec![case.tank.length];
+    if let Some(c) = &case.coupling {
+        l.push(c.x_c);
+    }
+    l
 }
 
 /// The shortest tank length at or above `needed` (m) that is a whole number of
@@ -883,12 +895,12 @@ fn sph_warnings(
     wave: Option<&WaveQuantities>,
     out: &mut Vec<Warning>,
 ) {
-    let (h, l) = (case.depth(), case.tank.length);
+    let h = case.depth();
     let res = s.resolution;
     if let Some(w) = wave.filter(|w| w.amplitude > 0.0) {
         let a_dx = w.amplitude / q.dx;
         if a_dx < AMPLITUDE_DX_MIN {
-            let target = whole_resolution(AMPLITUDE_DX_MIN * h / w.amplitude, l, h);
+            let target = whole_resolution(AMPLITUDE_DX_MIN * h / w.amplitude, &dx_lengths(case), h);
             let amplitude_fix = match (w.source, w.biesel_height_over_stroke) {
                 (WaveSource::Wavemaker, Some(tf)) if known(tf) => format!(
                     "or, if a steeper wave is what you want, a stroke of {} m (A = {} dx by Biesel)",
@@ -933,7 +945,8 @@ fn sph_warnings(
     if let Some(w) = wave {
         let l_dx = w.wavelength / q.dx;
         if l_dx < WAVELENGTH_DX_MIN {
-            let target = whole_resolution(WAVELENGTH_DX_MIN * h / w.wavelength, l, h);
+            let target =
+                whole_resolution(WAVELENGTH_DX_MIN * h / w.wavelength, &dx_lengths(case), h);
             out.push(Warning {
                 code: "coarse-wavelength",
                 message: format!(
@@ -959,7 +972,7 @@ fn sph_warnings(
             // beta T is proportional to alpha h = alpha (h/dx) H / resolution.
             let alpha_needed = s.alpha * BETA_T_MAX / bt;
             let fix = if alpha_needed >= ALPHA_MIN {
-                let target = whole_resolution(res * bt / BETA_T_MAX, l, h);
+                let target = whole_resolution(res * bt / BETA_T_MAX, &dx_lengths(case), h);
                 format!(
                     "sph.alpha = {} (the paper's range is 0.01 to 0.05), or keep alpha and set \
                      sph.resolution = {} ({})",
@@ -969,7 +982,11 @@ fn sph_warnings(
                 )
             } else {
                 let alpha = ALPHA_MIN.min(s.alpha);
-                let target = whole_resolution(res * bt * alpha / s.alpha / BETA_T_MAX, l, h);
+                let target = whole_resolution(
+                    res * bt * alpha / s.alpha / BETA_T_MAX,
+                    &dx_lengths(case),
+                    h,
+                );
                 let lead = if s.alpha > ALPHA_MIN {
                     format!(
                         "sph.alpha = {} (the paper's lowest) and sph.resolution = {}",
@@ -1593,12 +1610,12 @@ mod tests {
     #[test]
     fn whole_resolution_keeps_length_a_whole_number_of_dx() {
         // L = 23.9 H: H/dx must be a multiple of 10.
-        assert_eq!(whole_resolution(400.0, 23.9, 1.0), 400.0);
-        assert_eq!(whole_resolution(401.0, 23.9, 1.0), 410.0);
-        assert_eq!(whole_resolution(55.5, 2.0, 1.0), 56.0);
+        assert_eq!(whole_resolution(400.0, &[23.9], 1.0), 400.0);
+        assert_eq!(whole_resolution(401.0, &[23.9], 1.0), 410.0);
+        assert_eq!(whole_resolution(55.5, &[2.0], 1.0), 56.0);
         // Terminates on absurd targets.
-        assert_eq!(whole_resolution(1e18, 23.9, 1.0), 1e18);
-        assert!(whole_resolution(Real::NAN, 23.9, 1.0).is_nan());
+        assert_eq!(whole_resolution(1e18, &[23.9], 1.0), 1e18);
+        assert!(whole_resolution(Real::NAN, &[23.9], 1.0).is_nan());
     }
 
     #[test]
