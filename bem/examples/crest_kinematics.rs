@@ -6,6 +6,9 @@
 //! `t x y u_x`. The crest speed c follows from tracking x over successive times;
 //! B above about 0.85 marks a crest that goes on to break, below it one that recedes.
 //!
+//! With the environment variable PROBES=FILE, also the case's probe records
+//! (`t,P1,...`, every output interval from t = 0), as a run's probes.csv.
+//!
 //! `RAYON_NUM_THREADS=1 cargo run --release -p bem --example crest_kinematics -- CASE NPW T0 Y_MIN [KEY=VALUE...]`
 
 use bem::Simulation;
@@ -21,10 +24,22 @@ fn main() {
     let t0: f64 = a[2].parse().expect("T0");
     let y_min: f64 = a[3].parse().expect("Y_MIN");
     let mut sim = Simulation::new(&case, Some(npw)).expect("set-up");
+    let every = (case.output.interval / sim.dt).round().max(1.0) as u64;
+    let mut probes = std::env::var("PROBES").ok().map(|f| {
+        let names: Vec<&str> = std::iter::once("t")
+            .chain(case.output.probes.iter().map(|p| p.name.as_str()))
+            .collect();
+        tank::output::SeriesWriter::create(std::path::Path::new(&f), &names).expect("probes")
+    });
     loop {
         let flow = sim.flow().expect("flow");
         let _ = sim.model.energy(&flow);
-        if sim.at_output() && sim.t >= t0 - 1e-9 {
+        if let Some(w) = probes.as_mut().filter(|_| sim.steps % every == 0) {
+            let mut row = vec![sim.t];
+            row.extend(case.output.probes.iter().map(|p| sim.eta_at(p.x)));
+            w.row(&row).expect("probe row");
+        }
+        if sim.steps % every == 0 && sim.t >= t0 - 1e-9 {
             let n = &sim.state.nodes;
             for j in 1..n.len() - 1 {
                 if n[j].y > y_min && n[j].y >= n[j - 1].y && n[j].y > n[j + 1].y {
