@@ -922,6 +922,9 @@ fn write_table(
     let _ = writeln!(md, "Made by `nwt report table --scale {scale} --min-resolution {min_resolution}{bem_flag}` on {threads} threads: each case at {scale} times the paper's H/dx (at least {min_resolution}), the BEM at {} nodes per wavelength; {:.0} s of wall time in this call (runs found complete are reused; each run's own time is in the table). One folder per case holds its figures (free surface, probe records, error against run time) and CSVs.\n",
         bem_resolution.map_or("the case's".to_owned(), |n| n.to_string()),
         started.elapsed().as_secs_f64());
+    if scale < 1.0 {
+        let _ = writeln!(md, "**A smoke test below the paper's resolution:** where A/dx < 2 or lambda/dx <= 100 (see the table) the SPH is outside the range the paper says it needs, its eps_R says nothing about the scheme, and the probe mean includes probes the wave never reaches. It shows that every case runs with both solvers.\n");
+    }
     let _ = writeln!(md, "eps_R (eq. B.3) against the BEM on the last common free-surface snapshot (t_end = 12 T unless the BEM stopped earlier) and averaged over the probe records. H_w/Biesel: mean wave height at x = 5H in the window of steady waves over Biesel's transfer function.\n");
     let _ = writeln!(md, "| case | H/dx (paper) | lambda/dx | A/dx | particles | SPH steps | SPH wall (s) | eps_R surface | eps_R probes | BEM nodes | BEM steps | BEM wall (s) | BEM status | H_w/Biesel BEM | H_w/Biesel SPH |");
     let _ = writeln!(
