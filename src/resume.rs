@@ -243,7 +243,7 @@ fn batch_progress(t_end: f64) -> Box<dyn Fn(f64) + Send + Sync> {
         let now = std::time::Instant::now();
         let (t0, ts) = *s.start.get_or_insert((now, t));
         s.steps += 1;
-        let fraction = t / t_end;
+        let fraction = (t / t_end).min(1.0);
         if fraction + 1e-12 < s.next_fraction && now.duration_since(s.last_line).as_secs() < 60 {
             return;
         }
@@ -253,12 +253,12 @@ fn batch_progress(t_end: f64) -> Box<dyn Fn(f64) + Send + Sync> {
         s.last_line = now;
         let wall = now.duration_since(t0).as_secs_f64();
         let eta = if t > ts {
-            format!("{:.0} s", wall * (t_end - t) / (t - ts))
+            format!("{:.1} s", (wall * (t_end - t) / (t - ts)).max(0.0))
         } else {
             "unknown".to_owned()
         };
         eprintln!(
-            "progress: t = {t:.4} s of {t_end:.4} s ({:.0}%), {} steps, wall {wall:.0} s, ETA {eta}",
+            "progress: t = {t:.4} s of {t_end:.4} s ({:.0}%), {} steps, wall {wall:.1} s, ETA {eta}",
             100.0 * fraction,
             s.steps
         );

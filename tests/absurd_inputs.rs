@@ -245,3 +245,62 @@ fn absurd_values_in_every_numeric_field_are_refused_or_run_bounded() {
         failures[..failures.len().min(40)].join("\n")
     );
 }
+
+/// The slips of magnitude a user makes, each refused before anything is written with
+/// one line naming the field and the limit; a plausible but year-long run is pointed
+/// out by `nwt check`.
+#[test]
+fn slips_of_magnitude_are_refused_naming_the_field() {
+    let dir = std::env::temp_dir().join(format!("nwt-slips-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    for (set, field, why) in [
+        (
+            "tank.length=1e300",
+            "tank.length = 1e300",
+            "range of any real tank",
+        ),
+        (
+            "tank.depth=1e300",
+            "tank.depth = 1e300",
+            "range of any real tank",
+        ),
+        (
+            "tank.gravity=1e300",
+            "tank.gravity = 1e300",
+            "range of any real tank",
+        ),
+        (
+            "output.t_end=1e300",
+            "output.t_end = 1e300",
+            "above the limit",
+        ),
+        (
+            "sph.resolution=1e300",
+            "sph.resolution = 1e300",
+            "at most 1e6",
+        ),
+        ("sph.cfl=1e-300", "sph.resolution", "SPH steps"),
+        ("tank.length=100000", "tank.length = 100000", "memory"),
+    ] {
+        let (code, err, _) = run(
+            &["run", "standing_wave", "--set", set, "--out", "out"],
+            &dir,
+        )
+        .expect("ends");
+        assert_eq!(code, 2, "{set}: {err}");
+        assert_eq!(err.lines().count(), 1, "{set}: {err}");
+        assert!(err.contains(field) && err.contains(why), "{set}: {err}");
+        assert!(!dir.join("out").exists(), "{set}: wrote its --out");
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_nwt"))
+        .args(["check", "standing_wave", "--resolution", "5000"])
+        .env("NWT_CALIBRATION", dir.join("none.json"))
+        .output()
+        .expect("runs");
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("caution: the run is estimated at") && text.contains("days"),
+        "{text}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

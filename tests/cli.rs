@@ -741,3 +741,38 @@ fn wave_maker_run_reports_energy_against_paddle_work() {
     assert!(w > 0.0, "the paddle did no work");
     assert!(ew < 0.01 * w, "E - E0 - W = {ew} against |W| up to {w}");
 }
+
+/// A batch job (stderr not a terminal) gets a progress line at every 5% of the
+/// simulated time: t, steps, wall time and ETA, the last at 100%.
+#[test]
+fn a_batch_run_prints_progress_lines() {
+    let dir = scratch("progress");
+    let st = nwt()
+        .args([
+            "run",
+            "standing_wave",
+            "--resolution",
+            "10",
+            "--t-end",
+            "1",
+            "--out",
+        ])
+        .arg(dir.join("out"))
+        .output()
+        .expect("runs");
+    assert!(st.status.success());
+    let err = String::from_utf8_lossy(&st.stderr);
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("progress: t = "))
+        .collect();
+    assert!((19..=25).contains(&lines.len()), "{err}");
+    assert!(
+        lines
+            .iter()
+            .all(|l| l.contains("steps, wall") && l.contains("ETA")),
+        "{err}"
+    );
+    assert!(lines.last().is_some_and(|l| l.contains("(100%)")), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
