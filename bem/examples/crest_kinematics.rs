@@ -34,12 +34,12 @@ fn main() {
     loop {
         let flow = sim.flow().expect("flow");
         let _ = sim.model.energy(&flow);
-        if let Some(w) = probes.as_mut().filter(|_| sim.steps % every == 0) {
+        if let Some(w) = probes.as_mut().filter(|_| sim.steps.is_multiple_of(every)) {
             let mut row = vec![sim.t];
             row.extend(case.output.probes.iter().map(|p| sim.eta_at(p.x)));
             w.row(&row).expect("probe row");
         }
-        if sim.steps % every == 0 && sim.t >= t0 - 1e-9 {
+        if sim.steps.is_multiple_of(every) && sim.t >= t0 - 1e-9 {
             let n = &sim.state.nodes;
             for j in 1..n.len() - 1 {
                 if n[j].y > y_min && n[j].y >= n[j - 1].y && n[j].y > n[j + 1].y {
