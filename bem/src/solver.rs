@@ -216,22 +216,13 @@ impl Simulation {
             None => vec![0.0; nfs],
         };
         let period = 2.0 * PI / omega;
-        let dt_period = period / params.steps_per_period;
-        // Courant condition on the shortest wave the mesh carries (2 dx, deep water).
-        let dt_courant = (PI * dxs / g).sqrt();
-        let (mut dt, mut rule) = if dt_courant < dt_period {
-            (
-                dt_courant,
-                format!("Courant sqrt(pi dx/g) with dx = {dxs:.4e} m"),
-            )
-        } else {
-            (dt_period, format!("T/{}", params.steps_per_period))
-        };
-        // Land exactly on the output times.
-        let interval = case.output.interval;
-        let sub = (interval / dt - 1e-9).ceil().max(1.0);
-        dt = interval / sub;
-        rule.push_str(&format!(", rounded to output.interval/{sub}"));
+        let (dt, rule) = tank::case::bem_time_step(
+            period,
+            params.steps_per_period,
+            dxs,
+            g,
+            case.output.interval,
+        );
         let mut sim = Self {
             model,
             state: SurfaceState { nodes, phi },

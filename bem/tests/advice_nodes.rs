@@ -65,3 +65,23 @@ fn adviser_counts_the_mesh_with_a_fixed_fine_end() {
         "fixed fine end {fixed} nodes, front {front}"
     );
 }
+
+/// The adviser's BEM step (its step count and wall-time estimate) is the BEM's own:
+/// T/steps_per_period or the Courant limit, rounded to land on the output times.
+#[test]
+fn adviser_takes_the_bems_time_step() {
+    for (spp, interval) in [(60.0, 0.05), (30.0, 0.013), (1e-3, 0.2)] {
+        let text = format!(
+            "[tank]\ndepth = 1.0\nlength = 23.9\n[wavemaker.flap]\nstroke = 0.01\nhinge_height = 0.5\nwavelength = 1.0\nramp = 0.958\n[bem]\nnodes_per_wavelength = 30\nsteps_per_period = {spp}\n[output]\nt_end = 1.0\ninterval = {interval}\n"
+        );
+        let c = tank::Case::parse(&text, "advice-dt", &[]).expect("case");
+        let advice = tank::advice::advise(&c, tank::advice::Solver::Bem, None);
+        let estimated = advice.bem.as_ref().and_then(|b| b.dt).expect("dt");
+        let sim = bem::Simulation::new(&c, None).expect("mesh");
+        assert_eq!(
+            estimated, sim.dt,
+            "steps_per_period {spp}, interval {interval}: {}",
+            sim.dt_rule
+        );
+    }
+}

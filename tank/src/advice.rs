@@ -757,7 +757,16 @@ fn bem_quantities(case: &Case, wave: Option<&WaveQuantities>) -> Option<BemQuant
     };
     let vertical = count(h / wall_spacing) + 1;
     let end_wall = count(h / end_wall_spacing) + 1;
-    let dt = wave.map(|w| w.period / params.steps_per_period);
+    let dt = wave.map(|w| {
+        crate::case::bem_time_step(
+            w.period,
+            params.steps_per_period,
+            spacing,
+            case.gravity(),
+            case.output.interval,
+        )
+        .0
+    });
     Some(BemQuantities {
         nodes_per_wavelength: npw,
         defaults_assumed,

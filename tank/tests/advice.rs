@@ -600,7 +600,9 @@ fn bem_node_estimate() {
     let along = (73.6_f64 / (7.4 / 90.0)).ceil() as u64 + 1;
     assert_eq!(b.free_surface_nodes, along);
     assert_eq!(b.nodes, 2 * along + 2 * 14); // 13 elements of 0.0822 m per wall, 14 nodes
-    assert_eq!(b.steps, Some(600));
+                                             // T/50 = 0.0524 s, rounded down to output.interval/2 = 0.05 s as the BEM rounds
+                                             // its step to land on the output times: 629 steps to 12 T = 31.44 s.
+    assert_eq!(b.steps, Some(629));
     let default = advise(&table_case("IW_04", &[]), Solver::Bem, None);
     assert!(default
         .bem
