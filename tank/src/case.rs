@@ -1374,6 +1374,32 @@ pub fn sph_time_step_limit(s: &SphParams, depth: Real, g: Real) -> TimeStepLimit
     lim
 }
 
+/// The BEM's time step and the rule that set it: T/`steps_per_period`, or the Courant
+/// condition sqrt(pi dx/g) on the shortest wave the mesh carries (2 dx, deep water)
+/// if that is shorter, then rounded down to `interval`/n so that whole steps land on
+/// the output times. Used by the BEM and by the adviser's step count.
+pub fn bem_time_step(
+    period: Real,
+    steps_per_period: Real,
+    dx: Real,
+    g: Real,
+    interval: Real,
+) -> (Real, String) {
+    let dt_period = period / steps_per_period;
+    let dt_courant = (crate::math::PI * dx / g).sqrt();
+    let (dt, mut rule) = if dt_courant < dt_period {
+        (
+            dt_courant,
+            format!("Courant sqrt(pi dx/g) with dx = {dx:.4e} m"),
+        )
+    } else {
+        (dt_period, format!("T/{steps_per_period}"))
+    };
+    let sub = (interval / dt - 1e-9).ceil().max(1.0);
+    rule.push_str(&format!(", rounded to output.interval/{sub}"));
+    (interval / sub, rule)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1659,30 +1685,4 @@ interval = 0.1
             assert!(e.to_string().contains(field), "{set}: {e}");
         }
     }
-}
-
-/// The BEM's time step and the rule that set it: T/`steps_per_period`, or the Courant
-/// condition sqrt(pi dx/g) on the shortest wave the mesh carries (2 dx, deep water)
-/// if that is shorter, then rounded down to `interval`/n so that whole steps land on
-/// the output times. Used by the BEM and by the adviser's step count.
-pub fn bem_time_step(
-    period: Real,
-    steps_per_period: Real,
-    dx: Real,
-    g: Real,
-    interval: Real,
-) -> (Real, String) {
-    let dt_period = period / steps_per_period;
-    let dt_courant = (crate::math::PI * dx / g).sqrt();
-    let (dt, mut rule) = if dt_courant < dt_period {
-        (
-            dt_courant,
-            format!("Courant sqrt(pi dx/g) with dx = {dx:.4e} m"),
-        )
-    } else {
-        (dt_period, format!("T/{steps_per_period}"))
-    };
-    let sub = (interval / dt - 1e-9).ceil().max(1.0);
-    rule.push_str(&format!(", rounded to output.interval/{sub}"));
-    (interval / sub, rule)
 }
