@@ -292,7 +292,7 @@ pub fn packet(
             };
             let _ = writeln!(
                 md,
-                "Speed-up at H/dx = {r}: pure SPH {:.1} s for t sqrt(g/H) = {:.1}, coupled {:.1} s for {:.1}{sleep_note}: {to}, {value:.2} ({} and {} threads; runs reused from earlier sessions are only comparable if made under the same load).{caveat}",
+                "Speed-up at H/dx = {r}: pure SPH {:.1} s for t sqrt(g/H) = {:.1}, coupled {:.1} s for {:.1}{sleep_note}: {to}, {value:.2} ({} and {} threads; runs reused from earlier calls are only comparable if made under the same load).{caveat}",
                 a.summary.wall_time,
                 ta / ts,
                 b.summary.wall_time,

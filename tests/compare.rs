@@ -1,4 +1,4 @@
-//! `nwt compare` end to end on an intermediate-water case (issue 4's CI test):
+//! `nwt compare` end to end on an intermediate-water case (a CI-sized test):
 //! the SPH's error against the BEM (eq. B.3) must fall from H/dx = 10 to 20 to 40,
 //! and the SPH must converge by eq. (B.2) with C > 0.5.
 

@@ -1,4 +1,4 @@
-//! The extreme and stiff cases of `cases/extreme/` (issue 6), through
+//! The extreme and stiff cases of `cases/extreme/`, through
 //! `nwt report stability`, which runs each at a coarse resolution for a short
 //! time: each must complete with every output finite, the mass conserved, the
 //! density and speed within the weak-compressibility guards and the energy

@@ -28,7 +28,7 @@ pub fn relaxation_weight(chi: Real) -> Real {
 /// interpolation of a wave of k dx_s = 0.35 (the packet's shortest component on
 /// columns 0.1 H apart) is off by (k dx_s)^2/8 = 1.5% of its amplitude between
 /// them, a drift of the wall against the flux through x_c that the mass balance
-/// reads (1-2% before 2026-12-14); the cubic's error is (k dx_s)^4 3/128 = 3.5e-4.
+/// reads; the cubic's error is (k dx_s)^4 3/128 = 3.5e-4.
 fn stencil(xs: &[Real], x: Real) -> (usize, [Real; 4]) {
     let n = xs.len();
     let dx = xs[1] - xs[0];
@@ -170,7 +170,7 @@ impl Slice {
     /// levels, extrapolated below the first (down to the bottom, s = 0) and above the
     /// last (to s = 1.1). Below the first level the extrapolation from the first two
     /// carries the vertical velocity down to about zero at the bottom, and with it
-    /// dv/dy = -du/dx: held constant there (as until 2026-12-14), the flow had the
+    /// dv/dy = -du/dx: held constant there, the flow would have the
     /// full du/dx as divergence in the bottom layer (half a level, H/24 with 12
     /// levels), which compressed and stretched the buffer's bottom rows.
     fn level(&self, i: usize, y: Real) -> (usize, Real) {

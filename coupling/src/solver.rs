@@ -566,10 +566,8 @@ impl Coupled {
     /// If the BEM overturns beyond x_c + L_o (in its sponge or before it, where the coupling does
     /// not use it), the BEM cannot go on, but the SPH can: the wall is brought to rest
     /// over a quarter of the characteristic wave's period (constant deceleration; at
-    /// least one BEM step) and then held. (Until 2026-12-14 over one BEM step, 0.016 s
-    /// in the packet, about half the time sound takes across the depth: a water hammer
-    /// of rho c0 u, about rho g H at the wall's 0.3 m/s, and a contact-line particle
-    /// then failed the density guard in a run with a gentler sponge.) The relaxation is
+    /// least one BEM step) and then held: stopping it within one BEM step would be a
+    /// water hammer of rho c0 u, about rho g H at the wall's 0.3 m/s. The relaxation is
     /// switched off, and the mass through the boundary is the wall's own flux. This is
     /// a closed SPH tank from then on: waves the paddle sends later are missing. With
     /// the buffer, its flow (the BEM's last level) is brought to rest over the same
@@ -1101,9 +1099,8 @@ impl Coupled {
     /// x_c and the wall at x_c + X, water the SPH side has gained (X > 0, eta the
     /// BEM's in the middle of the strip, which is BEM water) or holds left of x_c
     /// (X < 0, eta the SPH's own in the middle of the strip, read with the fluid
-    /// mirrored across the wall). (Until 2026-12-14 the X < 0 strip took the SPH's
-    /// elevation 3h right of the wall: on the CI wave, lambda = 2 H, that point is 36
-    /// degrees of phase away and the balance was off by 2.9% of the inflow.)
+    /// mirrored across the wall; an elevation read farther from the wall is out of
+    /// phase with the strip's).
     ///
     /// With the buffer: the mass of the particles right of x_c less its value at t = 0
     /// (`mass0` is not used); once the buffer was closed by a wall, as above from the

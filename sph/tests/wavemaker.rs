@@ -1,4 +1,4 @@
-//! Moving wave makers in the delta-SPH (issue 4, item 1): the wave height of a
+//! Moving wave makers in the delta-SPH: the wave height of a
 //! piston and a flap at small stroke against Biesel's transfer function, and no
 //! particle ever inside or behind the paddle at the largest strokes of the tables.
 

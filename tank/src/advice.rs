@@ -1,4 +1,4 @@
-//! The physics-aware adviser behind `nwt check` (issue 8): before a long run,
+//! The physics-aware adviser behind `nwt check`: before a long run,
 //! derive from a case the figures that decide whether the run can give a
 //! trustworthy answer, and warn, with the reason and a fix, where the paper's
 //! limits or linear theory say it cannot.
@@ -1240,7 +1240,7 @@ fn coupling_warnings(case: &Case, wave: Option<&WaveQuantities>, out: &mut Vec<W
                     num(lo),
                     num(bem_end)
                 ),
-                reason: "the coupled run's BEM carries the wave past the overlap into its beach, where the crest breaks as it does in the SPH; a potential-flow solver stops at an overturning crest, and the coupled run then brings the buffer's flow to rest and closes the SPH domain by a wall at x_c: the waves the paddle sends later are missing, and the closing is not robust to the wave's phase at x_c (reports/packet/NOTE.md, eighth session)"
+                reason: "the coupled run's BEM carries the wave past the overlap into its beach, where the crest breaks as it does in the SPH; a potential-flow solver stops at an overturning crest, and the coupled run then brings the buffer's flow to rest and closes the SPH domain by a wall at x_c: the waves the paddle sends later are missing, and the closing is not robust to the wave's phase at x_c (reports/packet/NOTE.md)"
                     .into(),
                 fix: "bem.breaker_slope = 0.6 (as cases/packet.toml): an absorbing pressure on a crest steeper than that inside the beach takes its energy out, and the BEM goes on (docs/cases.md)"
                     .into(),

@@ -18,7 +18,7 @@ pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 pub const RUN_FILE: &str = "run.json";
 
 const MAGIC: &[u8; 8] = b"NWTCKPT1";
-/// 2: the BEM also keeps its breaker's steps, first mark, work and last step's marks (2026-12-15).
+/// Format version; 2: the BEM also keeps its breaker's steps, first mark, work and last step's marks.
 const VERSION: u32 = 2;
 
 /// A checkpoint that cannot be read.

@@ -1,4 +1,4 @@
-//! The adviser of `nwt check` (issue 8) against the paper's Tables 1-3, and each
+//! The adviser of `nwt check` against the paper's Tables 1-3, and each
 //! warning triggered by a case made to trigger it and silent on one that is not.
 
 use tank::advice::{advise, render_table, Advice, Costs, Solver, WARNING_CODES};
@@ -68,7 +68,7 @@ fn period(r: &Row) -> Real {
 }
 
 /// A table case as a case file: H = 1 m, g = 9.81, alpha = 0.01, resolution = the
-/// table's H/dx, length = the table's L/H, t_end = 12 periods (issue 4).
+/// table's H/dx, length = the table's L/H, t_end = 12 periods.
 fn table_case_text(r: &Row) -> String {
     let maker = if r.flap {
         format!("[wavemaker.flap]\nhinge_height = {}\n", r.hinge_h)
@@ -448,7 +448,7 @@ fn missing_sph_section() {
     assert!(!advise(&table_case("IW_04", &[]), Solver::Sph, None).has("no-sph-parameters"));
 }
 
-/// The standing wave of issue 2 and the paper's Fig. 2: A/dx = 4, beta = 0.1097 sqrt(g/H).
+/// The standing wave of the paper's Fig. 2: A/dx = 4, beta = 0.1097 sqrt(g/H).
 #[test]
 fn standing_wave_of_figure_2() {
     let text = r#"
