@@ -4,7 +4,9 @@
 //! written) or is a normal bounded run (exit 0, or 3 if a guard stopped it) that ends
 //! within the test's timeout; none panics or hangs.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -12,17 +14,6 @@ use std::time::{Duration, Instant};
 
 /// A run that the budget let through and that has not ended by then hangs.
 const TIMEOUT: Duration = Duration::from_secs(60);
-
-fn cases(dir: &Path, out: &mut Vec<PathBuf>) {
-    for e in std::fs::read_dir(dir).expect("cases") {
-        let p = e.expect("entry").path();
-        if p.is_dir() {
-            cases(&p, out);
-        } else if p.extension().is_some_and(|x| x == "toml") {
-            out.push(p);
-        }
-    }
-}
 
 /// Paths to every numeric leaf of `v`, as a list of keys and array indices.
 fn leaves(v: &toml::Value, path: &mut Vec<Key>, out: &mut Vec<(Vec<Key>, bool)>) {
@@ -102,10 +93,7 @@ fn run(args: &[&str], dir: &Path) -> Option<(i32, String, Duration)> {
 
 #[test]
 fn absurd_values_in_every_numeric_field_are_refused_or_run_bounded() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut files = Vec::new();
-    cases(&root.join("cases"), &mut files);
-    files.sort();
+    let files = common::bundled_case_files();
     let scratch = std::env::temp_dir().join(format!("nwt-absurd-{}", std::process::id()));
     std::fs::create_dir_all(&scratch).expect("scratch");
     let mut jobs = Vec::new();

@@ -2,19 +2,9 @@
 //! on every bundled case and solver, applied with `--set key=value`, passes the case
 //! validation (`nwt check` prints no `error:`).
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn cases(dir: &Path, out: &mut Vec<PathBuf>) {
-    for e in std::fs::read_dir(dir).expect("cases") {
-        let p = e.expect("entry").path();
-        if p.is_dir() {
-            cases(&p, out);
-        } else if p.extension().is_some_and(|x| x == "toml") {
-            out.push(p);
-        }
-    }
-}
+use std::process::Command;
 
 /// The `case.path = number` settings named in a fix's text.
 fn settings(fix: &str) -> Vec<(String, String)> {
@@ -56,10 +46,7 @@ fn the_fix_text_names_its_settings() {
 
 #[test]
 fn every_suggested_setting_passes_validation() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut files = Vec::new();
-    cases(&root.join("cases"), &mut files);
-    files.sort();
+    let files = common::bundled_case_files();
     let nwt = || Command::new(env!("CARGO_BIN_EXE_nwt"));
     let (mut applied, mut failures) = (0, Vec::new());
     for f in &files {

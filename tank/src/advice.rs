@@ -1272,7 +1272,7 @@ fn coupling_warnings(case: &Case, wave: Option<&WaveQuantities>, out: &mut Vec<W
 pub const OVERLAP_WAVELENGTHS_MIN: Real = 0.5;
 
 /// A number with four significant digits, in plain or exponent form.
-fn num(x: Real) -> String {
+pub(crate) fn num(x: Real) -> String {
     if !x.is_finite() {
         return format!("{x}");
     }
@@ -1299,7 +1299,7 @@ fn time(t: Real, advice: &Advice) -> String {
     format!("{} s ({} sqrt(H/g))", num(t), num(t * scale))
 }
 
-fn bytes(b: Real) -> String {
+pub(crate) fn bytes(b: Real) -> String {
     const UNITS: [&str; 5] = ["B", "kB", "MB", "GB", "TB"];
     let mut v = b;
     let mut i = 0;
@@ -1310,7 +1310,7 @@ fn bytes(b: Real) -> String {
     format!("{} {}", num(v), UNITS[i])
 }
 
-fn duration(s: Real) -> String {
+pub(crate) fn duration(s: Real) -> String {
     if s < 120.0 {
         format!("{} s", num(s))
     } else if s < 7200.0 {

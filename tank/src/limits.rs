@@ -3,7 +3,7 @@
 //! wall time above the user's budget. Each refusal is one line naming the field, its
 //! value, the derived quantity and the limit.
 
-use crate::advice::Advice;
+use crate::advice::{bytes, duration, num, Advice};
 use crate::case::Case;
 use crate::math::show;
 use crate::Real;
@@ -36,7 +36,7 @@ pub fn refusals(case: &Case, advice: &Advice, bounds: &Bounds) -> Vec<String> {
             "output.t_end = {} s over output.interval = {} s: {} rows in probes.csv and energy.csv, above the limit of {MAX_OUTPUT_ROWS:e}",
             show(t_end),
             show(case.output.interval),
-            sci(rows)
+            num(rows)
         ));
     }
     if let Some(v) = bounds.vtk_every {
@@ -45,7 +45,7 @@ pub fn refusals(case: &Case, advice: &Advice, bounds: &Bounds) -> Vec<String> {
             why.push(format!(
                 "--vtk-every {}: {} snapshot files over output.t_end = {} s, above the limit of {MAX_FILES:e}",
                 show(v),
-                sci(files),
+                num(files),
                 show(t_end)
             ));
         }
@@ -59,19 +59,18 @@ pub fn refusals(case: &Case, advice: &Advice, bounds: &Bounds) -> Vec<String> {
                 "output.t_end = {} s with sph.resolution = {}: {} SPH steps of dt = {:.3e} s, above the limit of {MAX_STEPS:e}",
                 show(t_end),
                 show(s.resolution),
-                sci(steps),
+                num(steps),
                 s.dt
             ));
         }
         if let (Some(mem), Some(need)) = (bounds.memory, advice.cost.sph_memory) {
-            let need = need.max(particles * per_particle(advice));
             if need > mem {
                 why.push(format!(
                     "tank.length = {} m, tank.depth = {} m with sph.resolution = {}: {} fluid particles need {} of memory, above this machine's {}",
                     show(case.tank.length),
                     show(case.tank.depth),
                     show(s.resolution),
-                    sci(particles),
+                    num(particles),
                     bytes(need),
                     bytes(mem)
                 ));
@@ -79,8 +78,8 @@ pub fn refusals(case: &Case, advice: &Advice, bounds: &Bounds) -> Vec<String> {
         }
     }
     if let Some(b) = &advice.bem {
-        if let Some(steps) = b.steps {
-            let steps = b.dt.map_or(steps as Real, |dt| t_end / dt);
+        if let Some(dt) = b.dt {
+            let steps = t_end / dt;
             if steps.is_nan() || steps > MAX_STEPS {
                 let spp = case
                     .bem
@@ -89,7 +88,7 @@ pub fn refusals(case: &Case, advice: &Advice, bounds: &Bounds) -> Vec<String> {
                 why.push(format!(
                     "output.t_end = {} s with bem.steps_per_period = {spp}: {} BEM steps, above the limit of {MAX_STEPS:e}",
                     show(t_end),
-                    sci(steps)
+                    num(steps)
                 ));
             }
         }
@@ -134,43 +133,4 @@ pub fn long_run(advice: &Advice) -> Option<String> {
         duration(t),
         advice.cost.note.as_deref().unwrap_or("from this machine's calibration")
     ))
-}
-
-/// Bytes per particle of the estimate (its memory over its particles).
-fn per_particle(advice: &Advice) -> Real {
-    match (&advice.sph, advice.cost.sph_memory) {
-        (Some(s), Some(m)) if s.particles > 0 => m / s.particles as Real,
-        _ => 0.0,
-    }
-}
-
-fn sci(x: Real) -> String {
-    if x.is_finite() && x < 1e6 {
-        format!("{}", x.ceil())
-    } else {
-        format!("{x:.3e}")
-    }
-}
-
-fn bytes(b: Real) -> String {
-    const GIB: Real = 1024.0 * 1024.0 * 1024.0;
-    if b >= 0.1 * GIB {
-        format!("{:.1} GiB", b / GIB)
-    } else {
-        format!("{:.1} MiB", b / (1024.0 * 1024.0))
-    }
-}
-
-fn duration(s: Real) -> String {
-    if s < 120.0 {
-        format!("{s:.0} s")
-    } else if s < 7200.0 {
-        format!("{:.1} min", s / 60.0)
-    } else if s < 86400.0 * 3.0 {
-        format!("{:.1} h", s / 3600.0)
-    } else if s < 86400.0 * 1e4 {
-        format!("{:.0} days", s / 86400.0)
-    } else {
-        format!("{:.1e} days", s / 86400.0)
-    }
 }

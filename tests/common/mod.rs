@@ -1,0 +1,24 @@
+//! What the program's end-to-end tests share.
+
+use std::path::{Path, PathBuf};
+
+/// Every bundled case file (cases/**/*.toml), sorted.
+pub fn bundled_case_files() -> Vec<PathBuf> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).expect("cases") {
+            let p = e.expect("entry").path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "toml") {
+                out.push(p);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("cases"),
+        &mut out,
+    );
+    out.sort();
+    out
+}
