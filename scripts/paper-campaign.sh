@@ -13,7 +13,7 @@
 #
 # The binary is copied to DIR/bin/nwt-COMMIT once per commit; a run resumes with the
 # binary that started it, so that its outputs are those of one program. When a run
-# finishes, its small outputs (summary.json, probes.csv, energy.csv, the final
+# finishes, its small outputs (summary.json, run.json, probes.csv, energy.csv, the final
 # surface) are copied to reports/paper/results/NAME/ for git; commit them at once.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -69,7 +69,7 @@ state() {
 collect() {
   local name=$1 d=$2 dest=$REPO/reports/paper/results/$1
   mkdir -p "$dest"
-  for f in summary.json probes.csv energy.csv runup.csv; do
+  for f in summary.json run.json probes.csv energy.csv runup.csv; do
     [ -f "$d/$f" ] && cp "$d/$f" "$dest/$f"
   done
   if [ -d "$d/surface" ]; then

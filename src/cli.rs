@@ -167,6 +167,9 @@ enum Command {
         /// Table: only these cases (comma separated, e.g. dw_01,iw_04).
         #[arg(long, value_delimiter = ',')]
         cases: Vec<String>,
+        /// Paper: the folder of the campaign's collected runs, one subfolder per run.
+        #[arg(long, default_value = "reports/paper/results")]
+        runs: PathBuf,
     },
     /// Run the cross product of parameter values, one folder per run, and a summary
     /// CSV (DIR/sweep.csv). Runs are sequential, each with all --threads.
@@ -234,6 +237,9 @@ pub enum ReportKind {
     /// 50, 100, 200 nodes per wavelength, the SPH's surface and run-up at d/dx = 25, 35,
     /// 50 up to --max-resolution, against the laboratory's figures.
     Beach,
+    /// The paper's table at its own resolution, from the paper campaign's finished runs
+    /// (scripts/paper-campaign.sh) collected in --runs: eps_R, C, beta over Lighthill.
+    Paper,
 }
 
 /// Resolves a case argument: a file of the user's, or the name of a bundled case.
@@ -521,6 +527,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             min_resolution,
             bem_resolution,
             cases,
+            runs,
         } => {
             let (pool, n) = pool(threads)?;
             match which {
@@ -556,6 +563,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
                         .filter(|&r| r <= max_resolution)
                         .collect();
                     crate::packet_report::packet(&out, &pool, n, &res)?;
+                }
+                ReportKind::Paper => {
+                    let out = out.unwrap_or_else(|| PathBuf::from("out/reports/paper"));
+                    crate::paper_report::paper(&runs, &out)?;
                 }
                 ReportKind::Beach => {
                     let out = out.unwrap_or_else(|| PathBuf::from("out/reports/beach"));
