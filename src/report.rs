@@ -61,7 +61,8 @@ pub fn describe(case: &Case, solver: SolverChoice) -> String {
             let c0 = sp.c0_factor * (g * h).sqrt();
             let hk = sp.h_over_dx * dx;
             let dt = case.sph_dt().unwrap_or(Real::NAN);
-            let n = (case.tank.length / dx).round() * (h / dx).round();
+            let domain = tank::domain::sph_domain(case);
+            let n = (domain.end / dx).round() * (h / dx).round();
             let steps = (case.output.t_end / dt).ceil();
             let nu = theory::sph_viscosity(sp.alpha, c0, hk);
             let _ = writeln!(s, "  sph: H/dx = {}, dx = {dx:.5} m, h/dx = {:.4}, particles = {n}, c0 = {c0:.3} m/s, dt = {dt:.4e} s, steps = {steps}", sp.resolution, sp.h_over_dx);
@@ -85,8 +86,13 @@ pub fn describe(case: &Case, solver: SolverChoice) -> String {
 /// The closing paragraph of a run: wall time, steps, cost, drifts, where the outputs are.
 pub(crate) fn closing_paragraph(s: &Summary, out: &Path) -> String {
     let get = |k: &str| s.extra.get(k).and_then(|v| v.as_f64()).unwrap_or(Real::NAN);
+    // Which SPH domain was run (tank::domain): its end wall's x.
+    let domain = match s.extra.get("sph_domain_end_m").and_then(|v| v.as_f64()) {
+        Some(e) if s.solver == "sph" => format!(" in the SPH domain [0, {e}] m"),
+        _ => String::new(),
+    };
     let what = match (s.particles, s.nodes) {
-        (Some(p), _) => format!("{p} particles"),
+        (Some(p), _) => format!("{p} particles{domain}"),
         (_, Some(n)) => format!("{n} nodes"),
         _ => String::new(),
     };

@@ -273,6 +273,12 @@ pub fn sph_case(case: &Case, c: &CouplingSpec) -> Case {
         p.x -= c.x_c;
     }
     s.coupling = None;
+    // Its SPH is already the sub-domain [x_c, L]: not trimmed again (tank::domain).
+    if let Some(p) = s.sph.as_mut() {
+        p.domain_end = Some(tank::domain::DomainEnd::Keyword(
+            tank::domain::WHOLE_TANK.into(),
+        ));
+    }
     s
 }
 

@@ -310,10 +310,13 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         solver.eval.list_builds.into(),
     );
     put(&mut extra, "probe_method", PROBE_METHOD.into());
+    // The SPH's domain (tank::domain): its end wall's x, the tank's length if whole.
+    let domain = tank::domain::sph_domain(&case);
+    put(&mut extra, "sph_domain_end_m", domain.end.into());
     if let Some(d) = &solver.damping {
         // The damping zone at the end wall (sph::solver::Damping).
         put(&mut extra, "damping_length_m", d.length.into());
-        put(&mut extra, "damping_strength", sp.damping_strength().into());
+        put(&mut extra, "damping_strength", domain.damping_strength.into());
         put(&mut extra, "damping_nu_max_per_s", d.nu_max.into());
     }
     if solver.paddle.is_some() {

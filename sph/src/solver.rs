@@ -273,8 +273,12 @@ pub struct ContactCorrection {
 
 impl Solver {
     /// Builds the scene of a case: the fluid lattice at spacing dx = H/(H/dx),
-    /// its initial state, and the ghosts of the closed tank.
+    /// its initial state, and the ghosts of the closed tank, over the SPH's domain
+    /// [0, end] ([`tank::domain::sph_domain`]).
     pub fn from_case(case: &Case) -> Result<Self, SphError> {
+        // The SPH's own tank: its end wall at the domain's end (`sph.domain_end`,
+        // tank::domain), with the damping zone in front of it.
+        let case = &tank::domain::sph_case(case);
         let sp = case.sph.clone().ok_or_else(|| SphError::Unsupported {
             field: "sph".into(),
             reason: "the case has no [sph] section".into(),

@@ -339,8 +339,12 @@ pub struct SphQuantities {
     pub wavelength_dx: Option<Real>,
     /// Amplitude over particle spacing A/dx, if there is a wave.
     pub amplitude_dx: Option<Real>,
-    /// Fluid particles (L/dx)(H/dx).
+    /// Fluid particles (L_s/dx)(H/dx) over the SPH's domain [0, L_s].
     pub particles: u64,
+    /// Fluid particles over the whole tank, (L/dx)(H/dx).
+    pub particles_whole_tank: u64,
+    /// The SPH's domain (`sph.domain_end`, [`crate::domain::sph_domain`]).
+    pub domain: crate::domain::SphDomain,
     /// Sound speed c0 (m/s).
     pub c0: Real,
     /// Time step (s).
@@ -679,7 +683,9 @@ fn sph_quantities(case: &Case, s: &SphParams, wave: Option<&WaveQuantities>) -> 
     let dt = case.sph_dt().unwrap_or(Real::NAN);
     let steps = count(case.output.t_end / dt);
     let nu = theory::sph_viscosity(s.alpha, c0, smoothing_length);
-    let particles = count((l / dx).round()) * count((h / dx).round());
+    let domain = crate::domain::sph_domain(case);
+    let particles = count((domain.end / dx).round()) * count((h / dx).round());
+    let particles_whole_tank = count((l / dx).round()) * count((h / dx).round());
     let beta = wave.map(|w| theory::lighthill_beta(nu, w.wavenumber));
     let beta_t = wave.zip(beta).map(|(w, b)| b * w.period);
     let largest_speed = largest_speed(case, wave);
@@ -690,6 +696,8 @@ fn sph_quantities(case: &Case, s: &SphParams, wave: Option<&WaveQuantities>) -> 
         wavelength_dx: wave.map(|w| w.wavelength / dx),
         amplitude_dx: wave.map(|w| w.amplitude / dx),
         particles,
+        particles_whole_tank,
+        domain,
         c0,
         dt,
         steps,
@@ -1461,6 +1469,25 @@ pub fn render_table(advice: &Advice) -> String {
             row("SPH lambda/dx, A/dx", format!("{}, {}", num(l), num(a)));
         }
         row("SPH particles", format!("{} (fluid)", s.particles));
+        let d = &s.domain;
+        row(
+            "SPH domain",
+            if d.is_trimmed() {
+                format!(
+                    "[0, {}] m of the tank's {} m ({}% of its {} particles, {} saved), damping zone {} m at strength {}: {}",
+                    num(d.end),
+                    num(d.tank_length),
+                    num(100.0 * s.particles as Real / s.particles_whole_tank.max(1) as Real),
+                    s.particles_whole_tank,
+                    s.particles_whole_tank.saturating_sub(s.particles),
+                    num(d.damping_length.unwrap_or(0.0)),
+                    num(d.damping_strength),
+                    d.reason
+                )
+            } else {
+                format!("the whole tank, [0, {}] m: {}", num(d.end), d.reason)
+            },
+        );
         row(
             "SPH c0, dt, steps",
             format!(

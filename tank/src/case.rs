@@ -454,6 +454,10 @@ pub struct SphParams {
     /// omega (1 if omitted).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping_strength: Option<Real>,
+    /// Where the SPH's domain ends (m), or "off" for the whole tank; if omitted, a
+    /// damping zone past the wave front's reach at t_end (see [`crate::domain`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub domain_end: Option<crate::domain::DomainEnd>,
 }
 
 fn default_h_over_dx() -> Real {
@@ -1119,6 +1123,7 @@ impl Case {
                     ));
                 }
             }
+            crate::domain::validate(self, file)?;
             let limit = sph_time_step_limit(s, h, t.gravity);
             let dt = self.sph_dt().unwrap_or(Real::NAN);
             if dt > limit.dt * (1.0 + 1e-9) {

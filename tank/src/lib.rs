@@ -10,6 +10,7 @@ pub mod advice;
 pub mod beach;
 pub mod case;
 pub mod checkpoint;
+pub mod domain;
 pub mod limits;
 pub mod math;
 pub mod metrics;
