@@ -339,10 +339,11 @@ pub struct SphQuantities {
     pub wavelength_dx: Option<Real>,
     /// Amplitude over particle spacing A/dx, if there is a wave.
     pub amplitude_dx: Option<Real>,
-    /// Fluid particles (L_s/dx)(H/dx) over the SPH's domain [0, L_s].
+    /// Fluid particles (L/dx)(H/dx) of the whole tank.
     pub particles: u64,
-    /// Fluid particles over the whole tank, (L/dx)(H/dx).
-    pub particles_whole_tank: u64,
+    /// Fluid particles (L_s/dx)(H/dx) of the SPH's domain [0, L_s], the run's; the
+    /// cost estimate's.
+    pub domain_particles: u64,
     /// The SPH's domain (`sph.domain_end`, [`crate::domain::sph_domain`]).
     pub domain: crate::domain::SphDomain,
     /// Sound speed c0 (m/s).
@@ -684,8 +685,8 @@ fn sph_quantities(case: &Case, s: &SphParams, wave: Option<&WaveQuantities>) -> 
     let steps = count(case.output.t_end / dt);
     let nu = theory::sph_viscosity(s.alpha, c0, smoothing_length);
     let domain = crate::domain::sph_domain(case);
-    let particles = count((domain.end / dx).round()) * count((h / dx).round());
-    let particles_whole_tank = count((l / dx).round()) * count((h / dx).round());
+    let particles = count((l / dx).round()) * count((h / dx).round());
+    let domain_particles = count((domain.end / dx).round()) * count((h / dx).round());
     let beta = wave.map(|w| theory::lighthill_beta(nu, w.wavenumber));
     let beta_t = wave.zip(beta).map(|(w, b)| b * w.period);
     let largest_speed = largest_speed(case, wave);
@@ -696,7 +697,7 @@ fn sph_quantities(case: &Case, s: &SphParams, wave: Option<&WaveQuantities>) -> 
         wavelength_dx: wave.map(|w| w.wavelength / dx),
         amplitude_dx: wave.map(|w| w.amplitude / dx),
         particles,
-        particles_whole_tank,
+        domain_particles,
         domain,
         c0,
         dt,
@@ -823,10 +824,10 @@ fn cost_estimate(
     let c = costs.unwrap_or(&unknown);
     let sph_wall_time = sph
         .filter(|_| c.sph_time_known())
-        .map(|q| q.particles as Real * q.steps as Real * c.us_per_particle_step * 1e-6);
+        .map(|q| q.domain_particles as Real * q.steps as Real * c.us_per_particle_step * 1e-6);
     let sph_memory = sph
         .filter(|_| known(c.bytes_per_particle))
-        .map(|q| q.particles as Real * c.bytes_per_particle);
+        .map(|q| q.domain_particles as Real * c.bytes_per_particle);
     let bem_wall_time = bem.filter(|_| c.bem_time_known()).and_then(|q| {
         q.steps
             .map(|s| s as Real * q.step_cost_factor * c.bem_step_us(q.nodes as Real) * 1e-6)
@@ -1468,7 +1469,17 @@ pub fn render_table(advice: &Advice) -> String {
         if let (Some(l), Some(a)) = (s.wavelength_dx, s.amplitude_dx) {
             row("SPH lambda/dx, A/dx", format!("{}, {}", num(l), num(a)));
         }
-        row("SPH particles", format!("{} (fluid)", s.particles));
+        row(
+            "SPH particles",
+            if s.domain.is_trimmed() {
+                format!(
+                    "{} (fluid, in the SPH domain; {} in the whole tank)",
+                    s.domain_particles, s.particles
+                )
+            } else {
+                format!("{} (fluid)", s.particles)
+            },
+        );
         let d = &s.domain;
         row(
             "SPH domain",
@@ -1477,9 +1488,9 @@ pub fn render_table(advice: &Advice) -> String {
                     "[0, {}] m of the tank's {} m ({}% of its {} particles, {} saved), damping zone {} m at strength {}: {}",
                     num(d.end),
                     num(d.tank_length),
-                    num(100.0 * s.particles as Real / s.particles_whole_tank.max(1) as Real),
-                    s.particles_whole_tank,
-                    s.particles_whole_tank.saturating_sub(s.particles),
+                    num(100.0 * s.domain_particles as Real / s.particles.max(1) as Real),
+                    s.particles,
+                    s.particles.saturating_sub(s.domain_particles),
                     num(d.damping_length.unwrap_or(0.0)),
                     num(d.damping_strength),
                     d.reason
