@@ -47,10 +47,10 @@ fn end_wall_and_damping_zone_stand_where_the_key_puts_them() {
     // The end wall's ghosts lie beyond x = 6 m, in its layers' depth, and those of the
     // whole tank's end wall at 12 m are gone.
     let support = s.eval.kernel.support;
-    let beyond: Vec<Real> = s.eval.ghosts.pos.iter().map(|p| p.x).filter(|&x| x > 6.0).collect();
+    let beyond: Vec<Real> = s.eval.ghosts.rest_pos.iter().map(|p| p.x).filter(|&x| x > 6.0).collect();
     assert!(!beyond.is_empty());
     assert!(beyond.iter().all(|&x| x < 6.0 + support + dx), "{beyond:?}");
-    assert!(whole.eval.ghosts.pos.iter().any(|p| p.x > 12.0));
+    assert!(whole.eval.ghosts.rest_pos.iter().any(|p| p.x > 12.0));
     // The default zone: one wavelength at strength 2, ending at the end wall.
     let d = s.damping.expect("a damping zone");
     let omega = tank::theory::omega_from_wavelength(2.0, 1.0, 9.81);
@@ -69,7 +69,7 @@ fn end_wall_and_damping_zone_stand_where_the_key_puts_them() {
         let mut v: Vec<(i64, i64)> = g
             .eval
             .ghosts
-            .pos
+            .rest_pos
             .iter()
             .filter(|p| p.x < x)
             .map(|p| ((p.x * 1e6).round() as i64, (p.y * 1e6).round() as i64))
