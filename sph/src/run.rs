@@ -316,7 +316,11 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     if let Some(d) = &solver.damping {
         // The damping zone at the end wall (sph::solver::Damping).
         put(&mut extra, "damping_length_m", d.length.into());
-        put(&mut extra, "damping_strength", domain.damping_strength.into());
+        put(
+            &mut extra,
+            "damping_strength",
+            domain.damping_strength.into(),
+        );
         put(&mut extra, "damping_nu_max_per_s", d.nu_max.into());
     }
     if solver.paddle.is_some() {

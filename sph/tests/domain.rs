@@ -47,7 +47,14 @@ fn end_wall_and_damping_zone_stand_where_the_key_puts_them() {
     // The end wall's ghosts lie beyond x = 6 m, in its layers' depth, and those of the
     // whole tank's end wall at 12 m are gone.
     let support = s.eval.kernel.support;
-    let beyond: Vec<Real> = s.eval.ghosts.rest_pos.iter().map(|p| p.x).filter(|&x| x > 6.0).collect();
+    let beyond: Vec<Real> = s
+        .eval
+        .ghosts
+        .rest_pos
+        .iter()
+        .map(|p| p.x)
+        .filter(|&x| x > 6.0)
+        .collect();
     assert!(!beyond.is_empty());
     assert!(beyond.iter().all(|&x| x < 6.0 + support + dx), "{beyond:?}");
     assert!(whole.eval.ghosts.rest_pos.iter().any(|p| p.x > 12.0));
@@ -58,8 +65,10 @@ fn end_wall_and_damping_zone_stand_where_the_key_puts_them() {
     assert!((d.nu_max - 2.0 * omega).abs() < 1e-12 * omega);
     assert!(whole.damping.is_none());
     // The case's own zone, and the key rounded up to a whole dx (6.04 m -> 6.1 m).
-    let s = Solver::from_case(&case("domain_end = 6.04\ndamping_length = 1.0\ndamping_strength = 1.5"))
-        .expect("trimmed");
+    let s = Solver::from_case(&case(
+        "domain_end = 6.04\ndamping_length = 1.0\ndamping_strength = 1.5",
+    ))
+    .expect("trimmed");
     assert_eq!(s.particles(), 61 * 10);
     let d = s.damping.expect("a damping zone");
     assert!((d.start - 5.1).abs() < 1e-9 && (d.nu_max - 1.5 * omega).abs() < 1e-12 * omega);

@@ -300,13 +300,19 @@ pub fn validate(case: &Case, file: &str) -> Result<(), CaseError> {
     }
     let refuse = |why: &str| Err(bad(show.clone(), why.to_owned()));
     if case.coupling.is_some() {
-        return refuse("the coupled solver's SPH is already the sub-domain [x_c, L]; set coupling.x_c instead");
+        return refuse(
+            "the coupled solver's SPH is already the sub-domain [x_c, L]; set coupling.x_c instead",
+        );
     }
     if case.initial.is_some() {
-        return refuse("the initial wave fills the whole tank at t = 0; a shorter domain changes it");
+        return refuse(
+            "the initial wave fills the whole tank at t = 0; a shorter domain changes it",
+        );
     }
     if case.tank.has_slope() {
-        return refuse("the sloping bottom is the end of the scene; the domain cannot stop before it");
+        return refuse(
+            "the sloping bottom is the end of the scene; the domain cannot stop before it",
+        );
     }
     let d = sph_domain(case);
     let Some(ld) = d.damping_length.filter(|_| d.is_trimmed()) else {

@@ -54,7 +54,10 @@ fn dw_01_ends_a_damping_zone_past_the_front() {
         s.domain_particles
     );
     let table = render_table(&a);
-    assert!(table.contains("SPH domain") && table.contains("saved"), "{table}");
+    assert!(
+        table.contains("SPH domain") && table.contains("saved"),
+        "{table}"
+    );
     // The BEM keeps the whole tank.
     assert_eq!(advise(&case, Solver::Bem, None).length, 23.9);
 }
@@ -78,7 +81,10 @@ fn dw_07_keeps_its_furthest_probe_out_of_the_zone() {
 fn waves_reaching_the_end_wall_keep_the_whole_tank() {
     let case = bundled("regular/dw_01.toml", &["tank.length=12.0"]).expect("loads");
     let d = sph_domain(&case);
-    assert_eq!((d.origin, d.end, d.damping_length), (DomainOrigin::Whole, 12.0, None));
+    assert_eq!(
+        (d.origin, d.end, d.damping_length),
+        (DomainOrigin::Whole, 12.0, None)
+    );
     assert!(d.reason.contains("whole tank"), "{}", d.reason);
     let sw = bundled("standing_wave.toml", &[]).expect("loads");
     let d = sph_domain(&sw);
@@ -101,7 +107,11 @@ fn the_key_sets_the_end_and_the_zone() {
     assert!((d.end - 13.0).abs() < 1e-9 && d.damping_length == Some(2.0));
     let c = bundled(
         "regular/dw_01.toml",
-        &["sph.domain_end=13.001", "sph.damping_length=1.5", "sph.damping_strength=3.0"],
+        &[
+            "sph.domain_end=13.001",
+            "sph.damping_length=1.5",
+            "sph.damping_strength=3.0",
+        ],
     )
     .expect("loads");
     let d = sph_domain(&c);
@@ -120,13 +130,21 @@ fn domain_ends_the_sph_cannot_use_are_refused() {
         (&["sph.domain_end=1.0"], "wave maker's reach"),
         // The flap (hinge at the bottom) reaches S/2 (H + freeboard)/H = 0.025 m at
         // the wall's top: a 0.5 m zone from 0.52 m starts at 0.02 m, inside it.
-        (&["sph.domain_end=0.52", "sph.damping_length=0.5"], "wave maker's reach"),
+        (
+            &["sph.domain_end=0.52", "sph.damping_length=0.5"],
+            "wave maker's reach",
+        ),
         // The zone [9.5, 11.5] would cover the probe at 10 m.
         (&["sph.domain_end=11.5"], "x10H"),
     ];
     for (set, why) in cases {
         match bundled("regular/dw_01.toml", set) {
-            Err(CaseError::Invalid { field, reason, value, .. }) => {
+            Err(CaseError::Invalid {
+                field,
+                reason,
+                value,
+                ..
+            }) => {
                 assert_eq!(field, "sph.domain_end", "{set:?}");
                 assert!(reason.contains(why), "{set:?}: {reason}");
                 assert!(!value.is_empty());
