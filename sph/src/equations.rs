@@ -295,7 +295,7 @@ fn for_each_four_fields<L: Lanes>(
             let m = a + k * LANES;
             let dx = l.sub(xi, f4(x));
             let dy = l.sub(yi, f4(y));
-            let r2 = l.add(l.mul(dx, dx), l.mul(dy, dy));
+            let r2 = l.mul_add(dy, dy, l.mul(dx, dx));
             // Lanes m + k with k >= b - m are past the row's end.
             let r2 = l.select_lt(lane, splat((b - m) as Real), r2, s2);
             // Four candidates all outside the support count for nothing.
@@ -347,7 +347,8 @@ pub fn first_pass_lanes<L: Lanes>(
 ) -> FirstPassLanes {
     let tiny = splat(1e-12 * k.h * k.h);
     let z: F4 = splat(0.0);
-    // B is symmetric (grad W is along r_ij): one sum for its off-diagonal.
+    // B is symmetric (grad W is along r_ij): one sum for its off-diagonal; the sums
+    // are of r_ij (x) grad W V_j, B their negative.
     let (mut b00, mut b01, mut b11, mut gx, mut gy) = (z, z, z, z, z);
     let (mut cont, mut frx, mut fry, mut mx, mut my, mut xx, mut xy) = (z, z, z, z, z, z, z);
     let (uix, uiy) = (splat(f.ux[i]), splat(f.uy[i]));
@@ -367,35 +368,32 @@ pub fn first_pass_lanes<L: Lanes>(
         store_fv[kept] = fv;
         kept += 1;
         let (wx, wy) = (l.mul(fv, dx), l.mul(fv, dy));
-        // B -= r_ij (x) grad W V_j.
-        b00 = l.sub(b00, l.mul(dx, wx));
-        b01 = l.sub(b01, l.mul(dx, wy));
-        b11 = l.sub(b11, l.mul(dy, wy));
+        // B's sums: r_ij (x) grad W V_j.
+        b00 = l.mul_add(dx, wx, b00);
+        b01 = l.mul_add(dx, wy, b01);
+        b11 = l.mul_add(dy, wy, b11);
         let drho = l.sub(q.rho, rhoi);
-        gx = l.add(gx, l.mul(drho, wx));
-        gy = l.add(gy, l.mul(drho, wy));
+        gx = l.mul_add(drho, wx, gx);
+        gy = l.mul_add(drho, wy, gy);
         frx = l.add(frx, wx);
         fry = l.add(fry, wy);
         let ux = l.sub(q.ux, uix);
         let uy = l.sub(q.uy, uiy);
-        let u_dot_r = l.add(l.mul(ux, dx), l.mul(uy, dy));
+        let u_dot_r = l.mul_add(uy, dy, l.mul(ux, dx));
         // Continuity, negated: rho_i (u_j - u_i).grad W V_j + 2 delta h c0 (rho_j - rho_i) F V_j.
-        cont = l.add(
-            cont,
-            l.mul(fv, l.add(l.mul(rhoi, u_dot_r), l.mul(cd, drho))),
-        );
+        cont = l.mul_add(fv, l.mul_add(rhoi, u_dot_r, l.mul(cd, drho)), cont);
         // Momentum times -rho_i: (p_j + alpha h c0 rho0 u_dot_r/r^2) grad W V_j (p_i's
         // part is p_i f_r; pi_ij = -u_dot_r/r^2).
         let inv_r2 = l.div(one, l.select_lt(r2, tiny, one, r2));
-        let t = l.add(q.p, l.mul(cv, l.mul(u_dot_r, inv_r2)));
-        mx = l.add(mx, l.mul(t, wx));
-        my = l.add(my, l.mul(t, wy));
+        let t = l.mul_add(cv, l.mul(u_dot_r, inv_r2), q.p);
+        mx = l.mul_add(t, wx, mx);
+        my = l.mul_add(t, wy, my);
         // XSPH.
-        xx = l.add(xx, l.mul(wv, ux));
-        xy = l.add(xy, l.mul(wv, uy));
+        xx = l.mul_add(wv, ux, xx);
+        xy = l.mul_add(wv, uy, xy);
     });
-    let b01 = sum(b01);
-    let b = Mat2::new(sum(b00), b01, b01, sum(b11));
+    let b01 = -sum(b01);
+    let b = Mat2::new(-sum(b00), b01, b01, -sum(b11));
     let lm = renormalization(&b);
     let f_r = Vec2::new(sum(frx), sum(fry));
     let force = Vec2::new(sum(mx), sum(my)) + f.p[i] * f_r;
@@ -447,8 +445,8 @@ pub fn second_pass_lanes<L: Lanes>(
         let m = m as usize;
         let dx = l.sub(xi, load(&cells.x, m));
         let dy = l.sub(yi, load(&cells.y, m));
-        let g_dot_r = l.add(l.mul(load(gx, m), dx), l.mul(load(gy, m), dy));
-        acc = l.add(acc, l.mul(fv, g_dot_r));
+        let g_dot_r = l.mul_add(load(gy, m), dy, l.mul(load(gx, m), dx));
+        acc = l.mul_add(fv, g_dot_r, acc);
     }
     sum(acc)
 }

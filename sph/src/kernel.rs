@@ -7,8 +7,9 @@
 //!
 //! The Gaussian's exponential is [`exp_neg`], written here in plain arithmetic so
 //! that the pair loops evaluate it four at a time in SIMD registers
-//! ([`exp_neg_lanes`], the same bits) and so that every machine gives the same bits
-//! (a libm `exp` differs between libraries).
+//! ([`exp_neg_lanes`], the same algorithm with fused multiply-adds, whose bits
+//! [`exp_neg_fused`] gives one value at a time) and so that every machine gives the
+//! same bits (a libm `exp` differs between libraries).
 
 use tank::case::KernelKind;
 use tank::math::{Real, PI};
@@ -45,8 +46,8 @@ const EXP_ARG_MAX: Real = 708.0;
 /// |r| <= ln 2 / 2, ln 2 split in a 32-bit head (k ln2_hi exact) and a tail; e^r by
 /// its Taylor polynomial to degree 13 (truncation r^14/14! < 5e-18) as
 /// 1 + (r + r^2 P(r)), P by Estrin's scheme; 2^k put in the exponent bits. Only
-/// additions, multiplications and integer operations on the bits, none fused:
-/// [`exp_neg_lanes`] does the same operations four at a time.
+/// additions, multiplications and integer operations on the bits, none fused (so
+/// that it is fast on any machine): [`exp_neg_lanes`] fuses them, four at a time.
 #[inline(always)]
 pub fn exp_neg(x: Real) -> Real {
     let c = &TAYLOR;
@@ -72,30 +73,37 @@ pub fn exp_neg(x: Real) -> Real {
     e * pow2_of_shifted(t)
 }
 
-/// [`exp_neg`] of four values, the same bits lane by lane.
+/// exp(-x) as [`exp_neg`], each multiplication followed by an addition fused into
+/// one multiply-add (one rounding instead of two): half the operations on lanes with
+/// an FMA unit, within 1.5 ulp of the library's exp like [`exp_neg`] (tested on
+/// [0, 40]) but not always its bits. Four at a time.
 #[inline(always)]
 pub fn exp_neg_lanes<L: Lanes>(l: L, x: F4) -> F4 {
     let c = &TAYLOR;
     let s = splat;
     let x = l.select_lt(s(EXP_ARG_MAX), x, s(EXP_ARG_MAX), x);
-    let t = l.sub(s(SHIFT), l.mul(x, s(LOG2E)));
+    let t = l.mul_add(x, s(-LOG2E), s(SHIFT));
     let k = l.sub(t, s(SHIFT));
-    let r = l.sub(
-        l.sub(l.mul(s(-1.0), x), l.mul(k, s(LN2_HI))),
-        l.mul(k, s(LN2_LO)),
-    );
+    let r = l.mul_add(k, s(-LN2_LO), l.mul_add(k, s(-LN2_HI), l.mul(s(-1.0), x)));
     let r2 = l.mul(r, r);
     let r4 = l.mul(r2, r2);
     let r8 = l.mul(r4, r4);
-    let pair = |a: usize| l.add(s(c[a]), l.mul(s(c[a + 1]), r));
+    let pair = |a: usize| l.mul_add(s(c[a + 1]), r, s(c[a]));
     let (p23, p45, p67, p89, p1011, p1213) =
         (pair(2), pair(4), pair(6), pair(8), pair(10), pair(12));
-    let q0 = l.add(p23, l.mul(r2, p45));
-    let q1 = l.add(p67, l.mul(r2, p89));
-    let q2 = l.add(p1011, l.mul(r2, p1213));
-    let big_p = l.add(l.add(q0, l.mul(r4, q1)), l.mul(r8, q2));
-    let e = l.add(s(1.0), l.add(r, l.mul(r2, big_p)));
+    let q0 = l.mul_add(r2, p45, p23);
+    let q1 = l.mul_add(r2, p89, p67);
+    let q2 = l.mul_add(r2, p1213, p1011);
+    let big_p = l.mul_add(r8, q2, l.mul_add(r4, q1, q0));
+    let e = l.add(s(1.0), l.mul_add(r2, big_p, r));
     l.mul(e, l.pow2_of_shifted(t))
+}
+
+/// [`exp_neg_lanes`] of one value, the same bits: the lanes' twin for tests and
+/// references (slow on a machine without an FMA unit, where the multiply-add is
+/// done in software).
+pub fn exp_neg_fused(x: Real) -> Real {
+    exp_neg_lanes(crate::lanes::Scalar, splat(x))[0]
 }
 
 /// A radially symmetric 2D kernel with compact support.
@@ -238,8 +246,26 @@ mod tests {
         assert!(exp_neg(Real::NAN).is_nan());
     }
 
-    /// The lanes give the bits of one at a time, on this machine's fastest lanes and
-    /// lane by lane.
+    /// The fused exp is within 1.5 ulp of the library's, as the unfused one.
+    #[test]
+    fn exp_neg_fused_is_within_one_and_a_half_ulp_of_exp() {
+        let mut worst: Real = 0.0;
+        let n = 400_000;
+        for i in 0..=n {
+            let x = 40.0 * i as Real / n as Real;
+            let (a, b) = (exp_neg_fused(x), (-x).exp());
+            let ulp = Real::from_bits(b.to_bits() + 1) - b;
+            worst = worst.max((a - b).abs() / ulp);
+        }
+        assert!(worst <= 1.5, "worst {worst} ulp");
+        assert_eq!(exp_neg_fused(0.0), 1.0);
+        assert_eq!(exp_neg_fused(800.0), exp_neg_fused(708.0));
+        assert!(exp_neg_fused(708.0) > 0.0 && exp_neg_fused(708.0) < 1e-307);
+        assert!(exp_neg_fused(Real::NAN).is_nan());
+    }
+
+    /// The lanes give the bits of one at a time (the fused exp's for the Gaussian),
+    /// on this machine's fastest lanes and lane by lane.
     #[test]
     fn lanes_equal_one_at_a_time() {
         use crate::lanes::{Best, Scalar, WithLanes};
@@ -275,12 +301,18 @@ mod tests {
                 let got = best.dispatch(Eval(k, xs.clone()));
                 for (x, (e, w, f)) in xs.iter().zip(got) {
                     for l in 0..4 {
-                        let (w1, f1) = k.w_and_f(x[l]);
+                        let (w1, f1) = match kind {
+                            KernelKind::Gaussian if x[l] < s2 => {
+                                let e = exp_neg_fused(x[l] * k.inv_h2);
+                                (k.norm * (e - k.cut), k.gauss_f * e)
+                            }
+                            _ => k.w_and_f(x[l]),
+                        };
                         // The same bits, or NaN both (a NaN's payload may differ).
                         let same = |a: Real, b: Real| {
                             a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
                         };
-                        assert!(same(e[l], exp_neg(x[l])), "{best:?} {x:?}");
+                        assert!(same(e[l], exp_neg_fused(x[l])), "{best:?} {x:?}");
                         assert!(same(w[l], w1) && same(f[l], f1), "{kind:?} {best:?} {x:?}");
                     }
                 }

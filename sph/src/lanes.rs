@@ -1,10 +1,14 @@
 //! Four f64 lanes for the pair loops: the neighbours of a particle are taken four
 //! at a time, each lane with its own partial sums, added in a fixed order at the end.
 //!
-//! The arithmetic is written once, generic over [`Lanes`], and runs either on AVX2
-//! registers ([`Avx2`], where the machine has them; found at run time) or lane by
-//! lane ([`Scalar`]). Both do the same IEEE operations in the same order (no fused
-//! multiply-add, no reassociation), so a run gives the same bits on every machine.
+//! The arithmetic is written once, generic over [`Lanes`], and runs on AVX-512
+//! machines with the AVX-512 instruction set enabled ([`Avx512`]: the same four
+//! lanes, in ymm registers, but 32 of them instead of 16, so that the first pass's
+//! sums stay in registers), on AVX2 registers ([`Avx2`]), whichever the machine has
+//! (found at run time), or lane by lane ([`Scalar`]). All do the same IEEE
+//! operations in the same order (a fused multiply-add only where [`Lanes::mul_add`]
+//! asks for it, one rounding on every kind of lanes; no reassociation), so a run
+//! gives the same bits on every machine.
 
 use tank::math::Real;
 
@@ -21,6 +25,8 @@ pub trait Lanes: Copy + Send + Sync {
     fn mul(self, a: F4, b: F4) -> F4;
     /// a / b.
     fn div(self, a: F4, b: F4) -> F4;
+    /// a b + c with one rounding (fused multiply-add).
+    fn mul_add(self, a: F4, b: F4, c: F4) -> F4;
     /// `t` where a < b, `f` elsewhere (also where a or b is NaN).
     fn select_lt(self, a: F4, b: F4, t: F4, f: F4) -> F4;
     /// Whether a < b in any lane (false where a or b is NaN).
@@ -28,8 +34,9 @@ pub trait Lanes: Copy + Send + Sync {
     /// 2^k from t = 1.5 2^52 + k, k an integer in [-1022, 1023]: the bits of t
     /// less those of 1.5 2^52 are k, which goes into the exponent bits.
     fn pow2_of_shifted(self, t: F4) -> F4;
-    /// Runs `op` where these lanes are fast: for [`Avx2`], compiled with the AVX2
-    /// instructions enabled (everything `op` calls per pair must be inlined into it).
+    /// Runs `op` where these lanes are fast: for [`Avx2`] and [`Avx512`], compiled
+    /// with their instructions enabled (everything `op` calls per pair must be
+    /// inlined into it).
     fn run<Op: pulp::WithSimd>(self, op: Op) -> Op::Output;
 }
 
@@ -77,6 +84,11 @@ impl Lanes for Scalar {
     #[inline(always)]
     fn div(self, a: F4, b: F4) -> F4 {
         std::array::from_fn(|l| a[l] / b[l])
+    }
+    #[inline(always)]
+    fn mul_add(self, a: F4, b: F4, c: F4) -> F4 {
+        // Correctly rounded on every machine (in software where there is no FMA unit).
+        std::array::from_fn(|l| a[l].mul_add(b[l], c[l]))
     }
     #[inline(always)]
     fn select_lt(self, a: F4, b: F4, t: F4, f: F4) -> F4 {
@@ -135,6 +147,13 @@ impl Lanes for Avx2 {
         pulp::cast(self.0.div_f64x4(pulp::cast(a), pulp::cast(b)))
     }
     #[inline(always)]
+    fn mul_add(self, a: F4, b: F4, c: F4) -> F4 {
+        pulp::cast(
+            self.0
+                .mul_add_f64x4(pulp::cast(a), pulp::cast(b), pulp::cast(c)),
+        )
+    }
+    #[inline(always)]
     fn select_lt(self, a: F4, b: F4, t: F4, f: F4) -> F4 {
         let m = self.0.cmp_lt_f64x4(pulp::cast(a), pulp::cast(b));
         pulp::cast(self.0.select_f64x4(m, pulp::cast(t), pulp::cast(f)))
@@ -157,9 +176,72 @@ impl Lanes for Avx2 {
     }
 }
 
-/// The fastest lanes of this machine, for [`with_best`].
+/// The AVX2 lanes' operations compiled with AVX-512 (x86-64-v4) enabled: the
+/// same instructions on ymm registers, with 32 registers to allocate instead of 16
+/// and the AVX-512 forms where the compiler finds them better; the same bits.
+#[cfg(target_arch = "x86_64")]
+#[derive(Debug, Clone, Copy)]
+pub struct Avx512(pulp::x86::V4);
+
+#[cfg(target_arch = "x86_64")]
+impl Avx512 {
+    /// The AVX-512 lanes, if this machine has them (AVX-512 F, BW, CD, DQ and VL).
+    pub fn new() -> Option<Self> {
+        pulp::x86::V4::try_new().map(Self)
+    }
+
+    #[inline(always)]
+    fn v3(self) -> Avx2 {
+        Avx2(*self.0)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Lanes for Avx512 {
+    #[inline(always)]
+    fn add(self, a: F4, b: F4) -> F4 {
+        self.v3().add(a, b)
+    }
+    #[inline(always)]
+    fn sub(self, a: F4, b: F4) -> F4 {
+        self.v3().sub(a, b)
+    }
+    #[inline(always)]
+    fn mul(self, a: F4, b: F4) -> F4 {
+        self.v3().mul(a, b)
+    }
+    #[inline(always)]
+    fn div(self, a: F4, b: F4) -> F4 {
+        self.v3().div(a, b)
+    }
+    #[inline(always)]
+    fn mul_add(self, a: F4, b: F4, c: F4) -> F4 {
+        self.v3().mul_add(a, b, c)
+    }
+    #[inline(always)]
+    fn select_lt(self, a: F4, b: F4, t: F4, f: F4) -> F4 {
+        self.v3().select_lt(a, b, t, f)
+    }
+    #[inline(always)]
+    fn any_lt(self, a: F4, b: F4) -> bool {
+        self.v3().any_lt(a, b)
+    }
+    #[inline(always)]
+    fn pow2_of_shifted(self, t: F4) -> F4 {
+        self.v3().pow2_of_shifted(t)
+    }
+    #[inline(always)]
+    fn run<Op: pulp::WithSimd>(self, op: Op) -> Op::Output {
+        pulp::Simd::vectorize(self.0, op)
+    }
+}
+
+/// The fastest lanes of this machine, for [`Best::dispatch`].
 #[derive(Debug, Clone, Copy)]
 pub enum Best {
+    /// AVX2 compiled with AVX-512 enabled.
+    #[cfg(target_arch = "x86_64")]
+    Avx512(Avx512),
     /// AVX2.
     #[cfg(target_arch = "x86_64")]
     Avx2(Avx2),
@@ -168,8 +250,13 @@ pub enum Best {
 }
 
 impl Best {
-    /// Detects the machine's lanes (AVX2 on x86-64 where present).
+    /// Detects the machine's lanes (on x86-64, AVX-512 where present, else AVX2
+    /// where present).
     pub fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(a) = Avx512::new() {
+            return Self::Avx512(a);
+        }
         #[cfg(target_arch = "x86_64")]
         if let Some(a) = Avx2::new() {
             return Self::Avx2(a);
@@ -203,6 +290,8 @@ impl Best {
     pub fn dispatch<W: WithLanes>(self, w: W) -> W::Output {
         match self {
             #[cfg(target_arch = "x86_64")]
+            Self::Avx512(a) => a.run(Carry(a, w)),
+            #[cfg(target_arch = "x86_64")]
             Self::Avx2(a) => a.run(Carry(a, w)),
             Self::Scalar(s) => s.run(Carry(s, w)),
         }
@@ -227,14 +316,18 @@ mod tests {
         a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits())
     }
 
-    /// Every operation gives the same bits on AVX2 as lane by lane.
+    /// Every operation gives the same bits on AVX-512 and on AVX2 as lane by lane.
     #[cfg(target_arch = "x86_64")]
     #[test]
-    fn avx2_and_scalar_lanes_agree_bit_for_bit() {
-        let Some(a) = Avx2::new() else {
+    fn avx512_avx2_and_scalar_lanes_agree_bit_for_bit() {
+        let fast: Vec<Best> = [Avx512::new().map(Best::Avx512), Avx2::new().map(Best::Avx2)]
+            .into_iter()
+            .flatten()
+            .collect();
+        if fast.is_empty() {
             eprintln!("no AVX2 on this machine: nothing to compare");
             return;
-        };
+        }
         struct Check(Vec<F4>);
         impl WithLanes for Check {
             type Output = Vec<F4>;
@@ -246,6 +339,9 @@ mod tests {
                     out.push(l.sub(x, y));
                     out.push(l.mul(x, y));
                     out.push(l.div(x, y));
+                    out.push(l.mul_add(x, y, w[0]));
+                    // The rounding error of x y: zero unless the multiply-add is fused.
+                    out.push(l.mul_add(x, y, l.mul(l.mul(x, y), splat(-1.0))));
                     out.push(l.select_lt(x, y, x, y));
                     out.push(splat(Real::from(u8::from(l.any_lt(x, y)))));
                     let t = l.add(splat(SHIFT), l.select_lt(x, splat(0.0), x, splat(0.0)));
@@ -255,11 +351,37 @@ mod tests {
             }
         }
         let s = samples();
-        let fast = Best::Avx2(a).dispatch(Check(s.clone()));
-        let slow = Best::Scalar(Scalar).dispatch(Check(s));
-        assert_eq!(fast.len(), slow.len());
-        for (k, (x, y)) in fast.iter().zip(&slow).enumerate() {
-            assert!(same(*x, *y), "operation {k}: {x:?} against {y:?}");
+        let slow = Best::Scalar(Scalar).dispatch(Check(s.clone()));
+        for lanes in fast {
+            let got = lanes.dispatch(Check(s.clone()));
+            assert_eq!(got.len(), slow.len());
+            for (k, (x, y)) in got.iter().zip(&slow).enumerate() {
+                assert!(
+                    same(*x, *y),
+                    "{lanes:?}, operation {k}: {x:?} against {y:?}"
+                );
+            }
+        }
+    }
+
+    /// The multiply-add is fused: a b + c with one rounding, where two roundings differ.
+    #[test]
+    fn mul_add_rounds_once() {
+        let a = 1.0 + Real::EPSILON;
+        // a^2 = 1 + 2 eps + eps^2: eps^2 is lost in a * a, kept by the fused form.
+        let got = Best::detect().dispatch(MulAdd(splat(a), splat(a), splat(-1.0)));
+        assert_eq!(
+            got,
+            splat(2.0 * Real::EPSILON + Real::EPSILON * Real::EPSILON)
+        );
+        assert_ne!(a * a - 1.0, got[0]);
+    }
+
+    struct MulAdd(F4, F4, F4);
+    impl WithLanes for MulAdd {
+        type Output = F4;
+        fn with<L: Lanes>(self, l: L) -> F4 {
+            l.mul_add(self.0, self.1, self.2)
         }
     }
 

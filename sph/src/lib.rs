@@ -6,7 +6,7 @@
 //!
 //! * [`kernel`]: the paper's compact Gaussian (and Wendland C2), W and F = W'/r from
 //!   r^2; the Gaussian's exp in plain arithmetic, one at a time or four at a time.
-//! * [`lanes`]: four f64 lanes on AVX2 or lane by lane, the same bits either way.
+//! * [`lanes`]: four f64 lanes on AVX-512, on AVX2 or lane by lane, the same bits every way.
 //! * [`neighbours`]: the cell grid of the probes, and the points of a force
 //!   evaluation sorted by cell (five contiguous candidate ranges per point).
 //! * [`equations`]: eq. (5) pair by pair (the plain reference) and four candidates at
