@@ -367,14 +367,13 @@ mod tests {
     /// The multiply-add is fused: a b + c with one rounding, where two roundings differ.
     #[test]
     fn mul_add_rounds_once() {
-        let a = 1.0 + Real::EPSILON;
+        let (a, c) = (1.0 + Real::EPSILON, -(1.0 + 2.0 * Real::EPSILON));
         // a^2 = 1 + 2 eps + eps^2: eps^2 is lost in a * a, kept by the fused form.
-        let got = Best::detect().dispatch(MulAdd(splat(a), splat(a), splat(-1.0)));
-        assert_eq!(
-            got,
-            splat(2.0 * Real::EPSILON + Real::EPSILON * Real::EPSILON)
-        );
-        assert_ne!(a * a - 1.0, got[0]);
+        for lanes in [Best::detect(), Best::Scalar(Scalar)] {
+            let got = lanes.dispatch(MulAdd(splat(a), splat(a), splat(c)));
+            assert_eq!(got, splat(Real::EPSILON * Real::EPSILON), "{lanes:?}");
+        }
+        assert_eq!(a * a + c, 0.0);
     }
 
     struct MulAdd(F4, F4, F4);

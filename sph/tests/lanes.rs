@@ -94,8 +94,8 @@ fn lane_passes_match_the_plain_reference() {
     }
 }
 
-/// Twenty steps give the same state bit for bit on the machine's SIMD lanes and lane by
-/// lane, and with bands of 64 points instead of the default.
+/// Twenty steps give the same state bit for bit on the machine's SIMD lanes, on AVX2 and
+/// lane by lane, and with bands of 64 points instead of the default.
 #[test]
 fn same_bits_on_any_lanes_and_any_banding() {
     let run = |lanes: Best, band: Option<usize>| -> State {
@@ -115,5 +115,14 @@ fn same_bits_on_any_lanes_and_any_banding() {
         "{:?} against lane by lane",
         Best::detect()
     );
+    // On an AVX-512 machine, the AVX2 lanes too.
+    #[cfg(target_arch = "x86_64")]
+    if let Some(a) = sph::lanes::Avx2::new() {
+        assert!(
+            best == run(Best::Avx2(a), None),
+            "AVX2 against {:?}",
+            Best::detect()
+        );
+    }
     assert!(best == run(Best::detect(), Some(64)), "bands of 64 points");
 }
