@@ -210,7 +210,7 @@ pub fn beach(
     let mut done: Vec<(Run, Summary, std::path::PathBuf)> = Vec::new();
     for run in runs(sph_resolutions, bem_resolutions) {
         let dir = runs_dir.join(&run.slug);
-        let reuse = read_summary(&dir).filter(|s| s.status != "stopped: interrupted");
+        let reuse = read_summary(&dir).filter(|s| !s.run_status().is_interrupted());
         let summary = match reuse {
             Some(s) => {
                 eprintln!("{}: reusing {}", run.slug, dir.display());

@@ -330,7 +330,7 @@ pub fn packet(
                             None => String::new(),
                         }
                     ),
-                    _ if b.summary.status.starts_with("completed") => format!(
+                    _ if b.summary.run_status().is_completed() => format!(
                         "its BEM ran to the end, t sqrt(g/H) = {:.1}",
                         b.summary.t_end / ts
                     ),

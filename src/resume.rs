@@ -15,6 +15,7 @@ use anyhow::{Context, Result};
 use tank::case::Case;
 use tank::checkpoint::{RunDescription, CHECKPOINT_FILE};
 use tank::math::Real;
+use tank::output::Status;
 
 use crate::cli::{SolverChoice, EXIT_BAD_INPUT, EXIT_UNSTABLE};
 
@@ -145,7 +146,8 @@ pub fn run_controlled(
     if ctl.verbose {
         outln!("{}", crate::report::closing_paragraph(&summary, out));
     }
-    if summary.status == "stopped: interrupted" {
+    let status = summary.run_status();
+    if status.is_interrupted() {
         if solver == SolverChoice::Coupled {
             eprintln!(
                 "interrupted at t = {:.6} s; the coupled run has no checkpoint: its outputs up to then are in {}",
@@ -161,7 +163,7 @@ pub fn run_controlled(
         }
         return Ok(ExitCode::from(EXIT_INTERRUPTED));
     }
-    if summary.status.starts_with("stopped") && summary.status.contains("unstable") {
+    if matches!(&status, Status::Stopped(why) if why.contains("unstable")) {
         eprintln!("error: {}", summary.status);
         return Ok(ExitCode::from(EXIT_UNSTABLE));
     }

@@ -277,7 +277,7 @@ fn num(v: Option<Real>, digits: usize) -> String {
 
 /// The outcome column: "completed", or the kind of stop.
 pub fn outcome(status: &str) -> &'static str {
-    if status == "completed" {
+    if tank::output::Status::parse(status).is_completed() {
         "completed"
     } else if status.contains("overturning") {
         "stopped: overturning (BEM)"

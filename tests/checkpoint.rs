@@ -443,6 +443,64 @@ fn bem_is_deterministic_over_thread_counts() {
     }
 }
 
+/// The coupled run (BEM far field, SPH near field through the buffer) writes the
+/// same bytes with 1 and 2 threads: the packet at H/dx = 10 with its SPH woken by the
+/// first motion at x_c, so that both solvers, the sampling window and the relaxation
+/// all work in parallel.
+#[test]
+fn coupled_is_deterministic_over_thread_counts() {
+    let mut base: Option<RunRecord> = None;
+    for threads in ["1", "2"] {
+        let dir = scratch(&format!("coupled-threads-{threads}"));
+        run_ok(
+            &[
+                "run",
+                "packet",
+                "--solver",
+                "coupled",
+                "--resolution",
+                "10",
+                "--t-end",
+                "0.4",
+                "--set",
+                "coupling.wake_elevation=1e-12",
+                "--set",
+                "output.snapshots=[0.2,0.4]",
+                "--set",
+                "output.particle_snapshots=[0.3]",
+                "--threads",
+                threads,
+            ],
+            &dir,
+        );
+        let s = summary(&dir);
+        assert_eq!(s["status"], "completed", "{s}");
+        assert!(
+            s["steps"].as_u64().is_some_and(|n| n > 40),
+            "the SPH stepped: {s}"
+        );
+        let files = outputs(&dir);
+        assert!(files.len() >= 5, "{files:?}");
+        match &base {
+            None => base = Some((files, s)),
+            Some((f0, s0)) => {
+                assert_eq!(s0["steps"], s["steps"]);
+                assert_eq!(s0["bem_steps"], s["bem_steps"]);
+                let names: Vec<&String> = f0.iter().map(|f| &f.0).collect();
+                assert_eq!(names, files.iter().map(|f| &f.0).collect::<Vec<_>>());
+                for ((n, a), (_, b)) in f0.iter().zip(&files) {
+                    assert!(a == b, "{n} differs between 1 and {threads} threads");
+                }
+                assert_eq!(
+                    s0["mass_balance_max_abs_kg_m"],
+                    s["mass_balance_max_abs_kg_m"]
+                );
+            }
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
 /// Ctrl-C (SIGINT) stops the run with a final checkpoint, status "stopped:
 /// interrupted" and exit status 130; `nwt resume` then finishes it with outputs
 /// identical to an uninterrupted run's.

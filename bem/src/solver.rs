@@ -9,7 +9,8 @@ use tank::checkpoint::{
     file_len, truncate_series, CheckpointError, Decoder, Encoder, CHECKPOINT_FILE,
 };
 use tank::math::{Real, Vec2, PI};
-use tank::output::{write_surface, SeriesWriter, Summary};
+use tank::output::{write_surface, SeriesWriter, Status, Summary};
+use tank::schedule::{next_multiple, Schedule};
 use tank::theory;
 use tank::wavemaker::Wavemaker;
 
@@ -57,6 +58,9 @@ pub struct Simulation {
     last_absorbed: Option<Real>,
     /// The marks the last step was taken with.
     step_marks: Vec<Real>,
+    /// The length of the last step (s): dt, or less for a step that ends on an
+    /// output time the step grid misses (see [`Simulation::step_to`]).
+    last_step: Real,
 }
 
 /// Variable node spacing that follows the wave front: fine nodes up to
@@ -270,6 +274,7 @@ impl Simulation {
             last_power: None,
             last_absorbed: None,
             step_marks: Vec::new(),
+            last_step: 0.0,
         };
         sim.mark_breaking();
         Ok(sim)
@@ -288,18 +293,29 @@ impl Simulation {
     /// Takes one step from the flow `first` already evaluated at the current time;
     /// returns the node index of an overturning crest if one appeared.
     pub fn step_from(&mut self, first: &Flow) -> Result<Option<usize>, BemError> {
+        self.step_to(first, self.t + self.dt)
+    }
+
+    /// [`Simulation::step_from`] to `t1` (s, at most t + dt): the run's step before
+    /// an output time, shortened to end on it; the clock is set to `t1` exactly.
+    pub fn step_to(&mut self, first: &Flow, t1: Real) -> Result<Option<usize>, BemError> {
+        // A whole step keeps dt itself ((t + dt) - t may differ from dt in its last bit).
+        let dt = if t1 == self.t + self.dt {
+            self.dt
+        } else {
+            t1 - self.t
+        };
         if !self.model.breaking.is_empty() {
             self.breaker_steps += 1;
         }
         self.step_marks.clone_from(&self.model.breaking);
         let mut next = match self.time_scheme {
-            TimeScheme::Rk4 => self.model.rk4_step(self.t, self.dt, &self.state, first)?,
-            TimeScheme::Taylor2 => self
-                .model
-                .taylor2_step(self.t, self.dt, &self.state, first)?,
+            TimeScheme::Rk4 => self.model.rk4_step(self.t, dt, &self.state, first)?,
+            TimeScheme::Taylor2 => self.model.taylor2_step(self.t, dt, &self.state, first)?,
         };
         self.steps += 1;
-        self.t += self.dt;
+        self.t = t1;
+        self.last_step = dt;
         if let Some(j) = surface::overturning(&next.nodes, 0.0) {
             self.state = next;
             return Ok(Some(j));
@@ -371,7 +387,7 @@ impl Simulation {
     /// Accumulates the wave maker's work with the power at the current step (trapezoid in time).
     pub fn account_power(&mut self, power: Real) {
         if let Some(p) = self.last_power {
-            self.work += 0.5 * self.dt * (p + power);
+            self.work += 0.5 * self.last_step * (p + power);
         }
         self.last_power = Some(power);
     }
@@ -386,7 +402,7 @@ impl Simulation {
         }
         if let Some(p) = self.last_absorbed {
             let end = self.model.breaker_power_with(&self.step_marks, flow);
-            self.breaker_work += 0.5 * self.dt * (p + end);
+            self.breaker_work += 0.5 * self.last_step * (p + end);
         }
         self.last_absorbed = Some(self.model.breaker_power(flow));
     }
@@ -462,9 +478,10 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
     let (probes_path, energy_path) = (out_dir.join("probes.csv"), out_dir.join("energy.csv"));
     let ckpt_path = out_dir.join(CHECKPOINT_FILE);
     let interval = case.output.interval;
-    let every = (interval / sim.dt).round().max(1.0) as u64;
+    let schedule = Schedule::new(interval, &case.output.snapshots, &[], opts.vtk_every, t_end);
+    let eps_t = 1e-9 * sim.dt;
     let mut snaps: Vec<(Real, bool)> = case.output.snapshots.iter().map(|&s| (s, false)).collect();
-    let mut status = "completed".to_owned();
+    let mut status = Status::Completed(None);
     // Where the crest overturned: (x of the overturning node, t, highest elevation).
     let mut overturned: Option<(Real, Real, Real)> = None;
     let mut v0: Option<Real> = None;
@@ -546,7 +563,7 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
             }
         }
         if interrupted {
-            status = "stopped: interrupted".to_owned();
+            status = Status::Interrupted;
             break;
         }
         let flow = match sim.flow() {
@@ -564,7 +581,7 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
         max_vol_drift = max_vol_drift.max(((en.volume - v0v) / v0v).abs());
         let total = en.kinetic + en.potential;
         max_balance = max_balance.max((total - e0v - sim.work + sim.breaker_work).abs());
-        if sim.steps % every == 0 {
+        if schedule.output_due(sim.t, eps_t) {
             let mut row = vec![sim.t];
             row.extend(case.output.probes.iter().map(|p| sim.eta_at(p.x)));
             probes.row(&row)?;
@@ -578,7 +595,7 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
             ])?;
         }
         for (ts, done) in snaps.iter_mut() {
-            if !*done && (sim.t - *ts).abs() <= 0.5 * sim.dt + 1e-12 {
+            if !*done && (sim.t - *ts).abs() <= eps_t {
                 let xs: Vec<Real> = sim.state.nodes.iter().map(|p| p.x).collect();
                 let ys: Vec<Real> = sim.state.nodes.iter().map(|p| p.y).collect();
                 write_surface(
@@ -595,18 +612,18 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
             }
         }
         if let (Some(tv), Some(every)) = (next_vtk, opts.vtk_every) {
-            if sim.t >= tv - 0.5 * sim.dt {
+            if sim.t >= tv - eps_t {
                 write_boundary_vtk(out_dir, &flow, vtk_entries.len(), sim.t, &mut vtk_entries)?;
-                next_vtk = Some(tv + every);
+                next_vtk = Some(next_multiple(tv, every));
             }
         }
         if let Some(cb) = &opts.progress {
             cb(sim.t);
         }
-        if sim.t >= t_end - 1e-9 * sim.dt {
+        if sim.t >= t_end - eps_t {
             break;
         }
-        match sim.step_from(&flow) {
+        match sim.step_to(&flow, schedule.step_end(sim.t, sim.dt)) {
             Ok(None) => {}
             Ok(Some(j)) => {
                 let p = sim.state.nodes[j];
@@ -617,11 +634,11 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
                     .map(|q| q.y)
                     .fold(Real::NEG_INFINITY, Real::max);
                 overturned = Some((p.x, sim.t, crest));
-                status = format!(
-                    "stopped: overturning at x/H = {:.3}, t sqrt(g/H) = {:.3}",
+                status = Status::Stopped(format!(
+                    "overturning at x/H = {:.3}, t sqrt(g/H) = {:.3}",
                     p.x / h,
                     sim.t / tscale
-                );
+                ));
                 eprintln!("bem: {status}");
                 // The overturning surface itself, for the record.
                 let xs: Vec<Real> = sim.state.nodes.iter().map(|p| p.x).collect();
@@ -643,7 +660,7 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
     }
     let nodes_total = sim.model_nodes();
     if let Some(e) = &failure {
-        status = format!("stopped: {e}");
+        status = Status::Stopped(e.to_string());
     }
     let mut extra = serde_json::Map::new();
     let mut put = |k: &str, v: serde_json::Value| {
@@ -716,7 +733,7 @@ pub fn run(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summary, Be
     let summary = Summary {
         case: case.name.clone(),
         solver: "bem".into(),
-        status,
+        status: status.to_string(),
         resolution: sim.resolution,
         particles: None,
         nodes: Some(nodes_total),
@@ -762,6 +779,7 @@ impl Simulation {
         e.f64(self.breaker_work);
         e.opt_f64(self.last_absorbed);
         e.f64s(&self.step_marks);
+        e.f64(self.last_step);
     }
 
     /// Restores the state written by [`Simulation::write_checkpoint`] into a
@@ -793,6 +811,7 @@ impl Simulation {
         self.breaker_work = d.f64()?;
         self.last_absorbed = d.opt_f64()?;
         self.step_marks = d.f64s()?;
+        self.last_step = d.f64()?;
         self.t = t;
         self.steps = steps;
         self.state = SurfaceState { nodes, phi };

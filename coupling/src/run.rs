@@ -5,7 +5,8 @@ use std::time::Instant;
 
 use tank::case::Case;
 use tank::math::Real;
-use tank::output::{write_surface, SeriesWriter, Summary};
+use tank::output::{write_surface, SeriesWriter, Status, Summary};
+use tank::schedule::Schedule;
 
 use crate::solver::Coupled;
 use crate::CouplingError;
@@ -70,8 +71,15 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     particle_snapshots.sort_by(Real::total_cmp);
     let mut next_particles = 0;
     let mut next_output = 0.0;
+    let schedule = Schedule::new(
+        interval,
+        &case.output.snapshots,
+        &case.output.particle_snapshots,
+        None,
+        t_end,
+    );
     let eps_t = 1e-9 * c.sph.dt;
-    let mut status = "completed".to_owned();
+    let mut status = Status::Completed(None);
     let (mut max_in, mut max_err): (Real, Real) = (0.0, 0.0);
     let mass0 = c.sph.mass();
     loop {
@@ -100,15 +108,15 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
                 c.area_change(&field),
                 c.wall_x(),
             ])?;
-            next_output += interval;
+            next_output = schedule.next_output(next_output);
         }
-        while next_snapshot < snapshots.len() && t >= snapshots[next_snapshot] - 0.5 * c.sph.dt {
+        while next_snapshot < snapshots.len() && t >= snapshots[next_snapshot] - eps_t {
             write_snapshot(&c, out_dir, snapshots[next_snapshot])?;
             next_snapshot += 1;
         }
         // The SPH's particles, in the tank's x.
         while next_particles < particle_snapshots.len()
-            && t >= particle_snapshots[next_particles] - 0.5 * c.sph.dt
+            && t >= particle_snapshots[next_particles] - eps_t
         {
             let x_c = c.spec.x_c;
             sph::run::write_particle_snapshot(
@@ -123,20 +131,20 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
             break;
         }
         if opts.interrupted.as_ref().is_some_and(|f| f()) {
-            status = "stopped: interrupted".to_owned();
+            status = Status::Interrupted;
             break;
         }
-        if let Err(e) = c.step() {
+        if let Err(e) = c.step_to(schedule.step_end(t, c.sph.dt)) {
             match e {
                 CouplingError::Io(e) => return Err(CouplingError::Io(e)),
                 e => {
-                    status = format!("stopped: {e}");
+                    status = Status::Stopped(e.to_string());
                     break;
                 }
             }
         }
         if let Err(e) = c.sph.check() {
-            status = format!("stopped: SPH {e}");
+            status = Status::Stopped(format!("SPH {e}"));
             break;
         }
         if let Some(p) = &opts.progress {
@@ -144,7 +152,7 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         }
     }
     if let Some((x, tb)) = c.bem_stopped {
-        if status == "completed" {
+        if status.is_completed() {
             let then = if c.buffer_log.closed_at.is_some() {
                 "the buffer's flow was brought to rest and a wall at rest closed the SPH domain"
             } else if c.buffer.is_some() {
@@ -152,11 +160,11 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
             } else {
                 "the SPH went on alone behind a wall brought to rest"
             };
-            status = format!(
-                "completed (the BEM overturned beyond the overlap at x/H = {:.3}, t sqrt(g/H) = {:.3}; {then})",
+            status = Status::Completed(Some(format!(
+                "the BEM overturned beyond the overlap at x/H = {:.3}, t sqrt(g/H) = {:.3}; {then}",
                 x / case.depth(),
                 tb / case.time_scale()
-            );
+            )));
         }
     }
     let wall = start.elapsed().as_secs_f64();
@@ -237,7 +245,7 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     let summary = Summary {
         case: case.name.clone(),
         solver: "coupled".into(),
-        status,
+        status: status.to_string(),
         resolution: case.depth() / c.sph.dx,
         particles: Some(c.sph.particles()),
         nodes: Some(c.bem.model_nodes()),
@@ -254,8 +262,8 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
 
 /// The coupled free surface: the BEM's nodes left of where the SPH is trusted, the SPH's profile (spacing dx) right of it.
 /// Writes the coupled free surface, named by the time requested (as the SPH's and
-/// the BEM's snapshots, so that the three can be compared), taken at the step `c.t()`
-/// nearest it (said in the header).
+/// the BEM's snapshots, so that the three can be compared), taken at `c.t()`, the
+/// step that lands on it (said in the header).
 fn write_snapshot(c: &Coupled, dir: &Path, requested: Real) -> std::io::Result<()> {
     let field = c.sph_field();
     let from = c.sph_from();

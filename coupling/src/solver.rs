@@ -586,8 +586,14 @@ impl Coupled {
     /// is from then on a sponge in front of that wall (`damp_overlap`). An overturning
     /// inside [0, x_c + L_o] is an error.
     pub fn step(&mut self) -> Result<(), CouplingError> {
+        self.step_to(self.sph.t + self.sph.dt)
+    }
+
+    /// One coupled step from the SPH's time to `t1` (s, at most t + dt): the run's
+    /// step before an output time, shortened to end on it.
+    pub fn step_to(&mut self, t1: Real) -> Result<(), CouplingError> {
         let eps = 1e-9 * self.sph.dt;
-        while self.bem_stopped.is_none() && self.sph.t + self.sph.dt > self.window.b.t + eps {
+        while self.bem_stopped.is_none() && t1 > self.window.b.t + eps {
             match self.advance_bem() {
                 Err(CouplingError::BemOverturned { x, t })
                     if x > self.spec.x_c + self.spec.overlap =>
@@ -616,7 +622,6 @@ impl Coupled {
         if self.woke_at.is_none() {
             // Asleep: the SPH domain is still water and its wall at rest, so its
             // state does not change; only its clock moves.
-            let t1 = t0 + self.sph.dt;
             self.mass_while_asleep += self.mass_through_x_c(t0, t1);
             self.sph.t = t1;
             return Ok(());
@@ -635,10 +640,10 @@ impl Coupled {
                 self.ramp,
                 self.mass_correction,
             );
-            self.sph.step_with(Some(&flow));
+            self.sph.step_to(t1, Some(&flow));
             self.feed_buffer(b, t0, self.sph.t);
         } else {
-            self.sph.step();
+            self.sph.step_to(t1, None);
             self.keep_in_front();
             self.damp_overlap();
         }
@@ -941,7 +946,7 @@ impl Coupled {
         }
         // The characteristic wave's omega: stop_time is its quarter period.
         let sigma = 0.5 * std::f64::consts::PI / self.stop_time;
-        let (lo, dt) = (self.spec.overlap, self.sph.dt);
+        let (lo, dt) = (self.spec.overlap, self.sph.last_step);
         self.sph
             .state
             .u

@@ -9,7 +9,8 @@ use tank::checkpoint::{
     file_len, truncate_series, CheckpointError, Decoder, Encoder, CHECKPOINT_FILE,
 };
 use tank::math::Real;
-use tank::output::{write_surface, SeriesWriter, Summary};
+use tank::output::{write_surface, SeriesWriter, Status, Summary};
+use tank::schedule::{next_multiple, Schedule};
 
 use crate::probes::{ProbeField, PROBE_METHOD};
 use crate::solver::{Solver, SphError};
@@ -182,23 +183,30 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     let interval = case.output.interval;
     let mut snapshots: Vec<Real> = case.output.snapshots.clone();
     snapshots.sort_by(Real::total_cmp);
+    let schedule = Schedule::new(
+        interval,
+        &case.output.snapshots,
+        &case.output.particle_snapshots,
+        opts.vtk_every,
+        t_end,
+    );
     let eps_t = 1e-9 * solver.dt;
-    let mut status = "completed".to_owned();
+    let mut status = Status::Completed(None);
     loop {
         let t = solver.t;
         if let Some(every) = opts.vtk_every.filter(|&e| e > 0.0) {
             if t >= pr.next_vtk - eps_t {
                 write_vtk(&mut solver, out_dir, &mut pr.vtk_entries, opts.vtk_ghosts)?;
-                pr.next_vtk += every;
+                pr.next_vtk = next_multiple(pr.next_vtk, every);
             }
         }
         if t >= pr.next_output - eps_t {
             let total = write_outputs(&solver, &case, beach.as_ref(), &mut probes, &mut energy)?;
             pr.pending_energy = Some(total);
-            pr.next_output += interval;
+            pr.next_output = schedule.next_output(pr.next_output);
         }
         while (pr.next_snapshot as usize) < snapshots.len()
-            && t >= snapshots[pr.next_snapshot as usize] - 0.5 * solver.dt
+            && t >= snapshots[pr.next_snapshot as usize] - eps_t
         {
             write_snapshot(&solver, out_dir, snapshots[pr.next_snapshot as usize], t)?;
             pr.next_snapshot += 1;
@@ -206,7 +214,7 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         // Particle snapshots: written when due; a resumed run finds the ones it
         // already wrote on disk.
         for &ts in &case.output.particle_snapshots {
-            if (t - ts).abs() <= 0.5 * solver.dt + eps_t
+            if (t - ts).abs() <= eps_t
                 && !out_dir
                     .join("particles")
                     .join(tank::output::snapshot_name(ts))
@@ -239,13 +247,13 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
                 e.u64(file_len(&energy_path));
                 e.write(&ckpt_path)?;
                 if interrupted {
-                    status = "stopped: interrupted".to_owned();
+                    status = Status::Interrupted;
                     break;
                 }
             }
         }
         let s0 = Instant::now();
-        solver.step();
+        solver.step_to(schedule.step_end(t, solver.dt), None);
         pr.step_time += s0.elapsed().as_secs_f64();
         if let (Some(e), Some(_)) = (pr.pending_energy.take(), solver.paddle) {
             pr.max_excess = pr.max_excess.max(e - pr.e0 - solver.work);
@@ -255,7 +263,7 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
         pr.max_rho_dev = pr.max_rho_dev.max(d);
         pr.max_speed = pr.max_speed.max(v);
         if let Err(e) = solver.check() {
-            status = format!("stopped: {e}");
+            status = Status::Stopped(e.to_string());
             break;
         }
         if let Some(p) = &opts.progress {
@@ -370,7 +378,7 @@ pub fn run_case(case: &Case, opts: &RunOptions, out_dir: &Path) -> Result<Summar
     let summary = Summary {
         case: case.name.clone(),
         solver: "sph".into(),
-        status,
+        status: status.to_string(),
         resolution: sp.resolution,
         particles: Some(n),
         nodes: None,
@@ -473,7 +481,7 @@ fn write_outputs(
 /// Writes the particle snapshot requested at `requested` as `particles/<requested>.csv`:
 /// x, y (m, `x_offset` added: the coupled run's SPH is in local x), u, v (m/s), p (Pa),
 /// rho (kg/m^3), the vorticity (curl u)_z (1/s, renormalized SPH gradient) and the
-/// free-surface flag (1 or 0), taken at the step `s.t` nearest the request.
+/// free-surface flag (1 or 0), at `s.t`, the requested time the run's steps land on.
 pub fn write_particle_snapshot(
     s: &mut Solver,
     dir: &Path,
@@ -574,7 +582,7 @@ fn write_vtk(
 }
 
 /// Writes the snapshot requested at `requested` (the file's name, as the BEM's)
-/// taken at the nearest step `t` (within half a step; said in the header).
+/// taken at `t`, the step that lands on it (said in the header).
 fn write_snapshot(s: &Solver, dir: &Path, requested: Real, t: Real) -> std::io::Result<()> {
     let field = ProbeField::new(&s.state.r, &s.state.rho, &s.eval.mass, s.eval.kernel, s.dx)
         .with_walls(s.probe_walls());

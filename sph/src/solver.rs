@@ -169,6 +169,9 @@ pub struct Solver {
     pub work: Real,
     /// The paddle's power at the start of the last step (m^4/s^3 per unit density).
     pub last_power: Option<Real>,
+    /// The length of the last step (s): dt, or less for the step that ends on an
+    /// output time (see [`Solver::step_to`]).
+    pub last_step: Real,
     /// An open left end (see [`Solver::from_case_open`]): the left edge (m, x < 0) of
     /// the inflow/outflow buffer; `None` for a tank closed by a wall or a paddle.
     pub open_left: Option<Real>,
@@ -428,6 +431,7 @@ impl Solver {
             },
             work: 0.0,
             last_power: None,
+            last_step: 0.0,
             open_left: None,
             damping: Damping::from_case(case),
             next_id: n as u32,
@@ -601,6 +605,19 @@ impl Solver {
         self.step_with(None);
     }
 
+    /// One classical RK4 step from t to `t1` (s, at most t + dt): the run's step
+    /// before an output time, shortened to end on it; the clock is set to `t1`
+    /// exactly.
+    pub fn step_to(&mut self, t1: Real, p: Option<&dyn Prescribed>) {
+        // A whole step keeps dt itself ((t + dt) - t may differ from dt in its last bit).
+        let dt = if t1 == self.t + self.dt {
+            self.dt
+        } else {
+            t1 - self.t
+        };
+        self.rk4_step(dt, t1, p);
+    }
+
     /// One classical RK4 step of size dt, with the particles of an open boundary's
     /// buffer (x < `p.below()`) prescribed: at every stage their velocity and density
     /// are set from `p` at the stage's time and place, and their rates are dr/dt = u,
@@ -608,10 +625,16 @@ impl Solver {
     /// particles as any neighbour does; a particle that leaves the buffer is fluid
     /// from then on, with the velocity and density it had.
     pub fn step_with(&mut self, p: Option<&dyn Prescribed>) {
+        self.rk4_step(self.dt, self.t + self.dt, p);
+    }
+
+    /// The RK4 step of length `dt` (s) of [`Solver::step_with`], the clock set to
+    /// `t1` (t + dt, or the output time that t + dt rounds to).
+    fn rk4_step(&mut self, dt: Real, t1: Real, p: Option<&dyn Prescribed>) {
         if self.steps.is_multiple_of(self.sort_every) {
             self.sort_particles();
         }
-        let (t, dt) = (self.t, self.dt);
+        let t = self.t;
         if let Some(p) = p {
             prescribe_state(&mut self.state, p, t);
         }
@@ -628,7 +651,7 @@ impl Solver {
         if let Some(pd) = self.paddle {
             let power = self.eval.paddle_power(self.state.len(), pd.body);
             if let Some(last) = self.last_power {
-                self.work += 0.5 * dt * (last + power);
+                self.work += 0.5 * self.last_step * (last + power);
             }
             self.last_power = Some(power);
         }
@@ -638,10 +661,11 @@ impl Solver {
         self.stage(t, 0.5 * dt, 2.0, Some(dt), p);
         self.stage(t, dt, 1.0, None, p);
         self.state.add_scaled(dt / 6.0, &self.acc);
-        self.t = t + dt;
+        self.t = t1;
         if let Some(p) = p {
             prescribe_state(&mut self.state, p, self.t);
         }
+        self.last_step = dt;
         self.steps += 1;
         if let Some(d) = self.damping {
             d.apply(&self.state.r, &mut self.state.u, dt);
@@ -741,6 +765,7 @@ impl Solver {
         e.f64(self.potential_ref);
         e.f64(self.work);
         e.opt_f64(self.last_power);
+        e.f64(self.last_step);
         e.u64(self.eval.list_builds);
         e.u64(self.contact.count);
         e.f64(self.contact.deepest);
@@ -765,6 +790,7 @@ impl Solver {
         self.potential_ref = d.f64()?;
         self.work = d.f64()?;
         self.last_power = d.opt_f64()?;
+        self.last_step = d.f64()?;
         self.eval.list_builds = d.u64()?;
         self.contact.count = d.u64()?;
         self.contact.deepest = d.f64()?;

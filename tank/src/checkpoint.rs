@@ -18,8 +18,10 @@ pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 pub const RUN_FILE: &str = "run.json";
 
 const MAGIC: &[u8; 8] = b"NWTCKPT1";
-/// Format version; 2: the BEM also keeps its breaker's steps, first mark, work and last step's marks.
-const VERSION: u32 = 2;
+/// Format version; 2: the BEM also keeps its breaker's steps, first mark, work and
+/// last step's marks; 3: the SPH and the BEM keep the length of their last step (a
+/// step shortened to land on an output time enters the next work trapezoid).
+const VERSION: u32 = 3;
 
 /// A checkpoint that cannot be read.
 #[derive(Debug, thiserror::Error)]

@@ -15,6 +15,7 @@ pub mod math;
 pub mod metrics;
 pub mod output;
 pub mod packet;
+pub mod schedule;
 pub mod theory;
 pub mod vtk;
 pub mod wavemaker;

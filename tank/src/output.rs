@@ -182,6 +182,30 @@ pub fn read_csv(path: &Path) -> io::Result<(Vec<String>, Vec<Vec<Real>>)> {
 mod tests {
     use super::*;
 
+    /// Every status reads back as itself from the text it writes, and the texts are
+    /// the ones summary.json has always held.
+    #[test]
+    fn status_round_trips_through_its_text() {
+        let cases = [
+            (Status::Completed(None), "completed"),
+            (
+                Status::Completed(Some("the BEM overturned".into())),
+                "completed (the BEM overturned)",
+            ),
+            (Status::Interrupted, "stopped: interrupted"),
+            (
+                Status::Stopped("unstable: density".into()),
+                "stopped: unstable: density",
+            ),
+        ];
+        for (st, text) in cases {
+            assert_eq!(st.to_string(), text);
+            assert_eq!(Status::parse(text), st, "{text}");
+        }
+        assert!(Status::parse("stopped: interrupted").is_interrupted());
+        assert!(!Status::parse("stopped: unstable").is_completed());
+    }
+
     #[test]
     fn atomic_write_replaces_whole_file() {
         let dir = std::env::temp_dir().join(format!("nwt-out-{}", std::process::id()));
@@ -203,6 +227,63 @@ mod tests {
         assert_eq!(h, vec!["t", "a"]);
         assert_eq!(c[1], vec![1.5, -2.0]);
         std::fs::remove_dir_all(&dir).ok();
+    }
+}
+
+/// How a run ended, as `summary.json`'s `status` says it: "completed" (perhaps
+/// with a remark in parentheses), "stopped: interrupted" (Ctrl-C: a checkpoint was
+/// written and `nwt resume` continues it) or "stopped: <why>" (a guard or a
+/// failure). The one place these strings are written and read.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Status {
+    /// The run reached its end time; the text is an optional remark.
+    Completed(Option<String>),
+    /// Stopped on request (Ctrl-C), with a final checkpoint.
+    Interrupted,
+    /// Stopped by a guard or a failure: why.
+    Stopped(String),
+}
+
+impl Status {
+    /// The status a summary's text says.
+    pub fn parse(text: &str) -> Self {
+        if text == INTERRUPTED {
+            Self::Interrupted
+        } else if let Some(why) = text.strip_prefix("stopped: ") {
+            Self::Stopped(why.to_owned())
+        } else if text == "completed" {
+            Self::Completed(None)
+        } else {
+            let remark = text
+                .strip_prefix("completed (")
+                .and_then(|r| r.strip_suffix(')'))
+                .unwrap_or(text);
+            Self::Completed(Some(remark.to_owned()))
+        }
+    }
+
+    /// Whether the run reached its end time.
+    pub fn is_completed(&self) -> bool {
+        matches!(self, Self::Completed(_))
+    }
+
+    /// Whether the run was stopped on request and can be resumed.
+    pub fn is_interrupted(&self) -> bool {
+        *self == Self::Interrupted
+    }
+}
+
+/// The status text of an interrupted run.
+const INTERRUPTED: &str = "stopped: interrupted";
+
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Completed(None) => write!(f, "completed"),
+            Self::Completed(Some(r)) => write!(f, "completed ({r})"),
+            Self::Interrupted => write!(f, "{INTERRUPTED}"),
+            Self::Stopped(why) => write!(f, "stopped: {why}"),
+        }
     }
 }
 
@@ -240,6 +321,11 @@ pub struct Summary {
 }
 
 impl Summary {
+    /// How the run ended ([`Status`] of `status`).
+    pub fn run_status(&self) -> Status {
+        Status::parse(&self.status)
+    }
+
     /// Writes `dir/summary.json` atomically.
     pub fn write(&self, dir: &Path) -> io::Result<()> {
         let text = serde_json::to_string_pretty(self).map_err(io::Error::other)?;
