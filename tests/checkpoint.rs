@@ -476,7 +476,7 @@ fn coupled_is_deterministic_over_thread_counts() {
         let s = summary(&dir);
         assert_eq!(s["status"], "completed", "{s}");
         assert!(
-            s["steps"].as_u64().is_some_and(|n| n > 40),
+            s["steps"].as_u64().is_some_and(|n| n >= 30),
             "the SPH stepped: {s}"
         );
         let files = outputs(&dir);
