@@ -54,7 +54,52 @@ impl CaseSource {
                 return Self::Bundled(name, text);
             }
         }
+        // A bare name in a subfolder ("synolakis_03" for "beach/synolakis_03"), if only one has it.
+        let mut same = cases().filter(|(n, _)| {
+            Path::new(n).file_stem().and_then(|s| s.to_str()) == Some(stem)
+        });
+        if let (Some((n, t)), None) = (same.next(), same.next()) {
+            return Self::Bundled(n, t);
+        }
         Self::File(p)
+    }
+
+    /// Why a case argument names nothing: no such file and no bundled case of that
+    /// name, with the nearest bundled name if one is close; None if it names something.
+    pub fn missing(&self, arg: &str) -> Option<String> {
+        let Self::File(p) = self else {
+            return None;
+        };
+        if p.exists() {
+            return None;
+        }
+        let stem = arg.strip_suffix(".toml").unwrap_or(arg);
+        let names: Vec<&str> = cases().map(|(n, _)| n.trim_end_matches(".toml")).collect();
+        let short: Vec<&str> = names
+            .iter()
+            .map(|n| n.rsplit('/').next().unwrap_or(n))
+            .collect();
+        let hint = tank::case::nearest(stem, names.iter().copied())
+            .or_else(|| {
+                tank::case::nearest(stem, short.iter().copied()).and_then(|s| {
+                    names
+                        .iter()
+                        .copied()
+                        .find(|n| n.rsplit('/').next() == Some(s))
+                })
+            })
+            .map_or(String::new(), |n| format!("did you mean {n}? "));
+        Some(format!(
+            "{arg}: no such file, and no bundled case of that name; {hint}`nwt list` shows the bundled cases"
+        ))
+    }
+
+    /// The case's TOML text as it is stored (a bundled case's, or the file's).
+    pub fn text(&self) -> std::io::Result<String> {
+        match self {
+            Self::File(p) => std::fs::read_to_string(p),
+            Self::Bundled(_, t) => Ok((*t).to_owned()),
+        }
     }
 
     /// A bundled case by its path relative to cases/.
@@ -116,5 +161,14 @@ mod tests {
             CaseSource::resolve("no_such_case"),
             CaseSource::File(_)
         ));
+        assert!(matches!(
+            CaseSource::resolve("synolakis_03"),
+            CaseSource::Bundled("beach/synolakis_03.toml", _)
+        ));
+        let typo = CaseSource::resolve("standing_wav");
+        assert_eq!(
+            typo.missing("standing_wav").as_deref(),
+            Some("standing_wav: no such file, and no bundled case of that name; did you mean standing_wave? `nwt list` shows the bundled cases")
+        );
     }
 }

@@ -21,6 +21,29 @@ struct Cli {
     command: Command,
 }
 
+/// A positive, finite number (seconds, H/dx, ...). Negative numbers reach it
+/// (`allow_negative_numbers`), so that the message says what is wrong with them.
+fn positive_number(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| "not a number".to_owned())?;
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err("must be a positive number".to_owned())
+    }
+}
+
+/// A whole number of at least 1 (threads).
+fn positive_count(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<i64>() {
+        Ok(n) if n >= 1 => usize::try_from(n).map_err(|_| "too large".to_owned()),
+        Ok(_) => Err("must be a whole number of at least 1".to_owned()),
+        Err(_) => Err("not a whole number".to_owned()),
+    }
+}
+
 /// Which solver runs the case.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SolverChoice {
@@ -52,13 +75,13 @@ enum Command {
         #[arg(long, value_enum, default_value = "sph")]
         solver: SolverChoice,
         /// H/dx for the SPH, nodes per wavelength for the BEM.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = positive_number)]
         resolution: Option<f64>,
-        /// End time (s).
-        #[arg(long)]
+        /// End time (s); snapshots after it are dropped and one is written at it.
+        #[arg(long, allow_negative_numbers = true, value_parser = positive_number)]
         t_end: Option<f64>,
         /// Threads (default: all cores).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = positive_count)]
         threads: Option<usize>,
         /// Override a case field by its dotted path, e.g. --set sph.alpha=0.02 (repeatable).
         #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
@@ -71,16 +94,16 @@ enum Command {
         force: bool,
         /// Write ParaView snapshots every T seconds: SPH particles (vtk/particles_*.vtu,
         /// particles.pvd), the BEM boundary (vtk/boundary_*.vtp, boundary.pvd).
-        #[arg(long, value_name = "T")]
+        #[arg(long, value_name = "T", allow_negative_numbers = true, value_parser = positive_number)]
         vtk_every: Option<f64>,
         /// With --vtk-every (SPH): also the ghost particles (vtk/ghosts_*.vtu, ghosts.pvd).
         #[arg(long, requires = "vtk_every")]
         vtk_ghosts: bool,
         /// Write the full solver state to checkpoint.bin every T seconds of simulated time (see `nwt resume`).
-        #[arg(long, value_name = "T")]
+        #[arg(long, value_name = "T", allow_negative_numbers = true, value_parser = positive_number)]
         checkpoint_every: Option<f64>,
         /// Refuse the run if its estimated wall time (`nwt check`) is above S seconds.
-        #[arg(long, value_name = "S")]
+        #[arg(long, value_name = "S", allow_negative_numbers = true, value_parser = positive_number)]
         max_wall_time: Option<f64>,
     },
     /// Continue a run that was killed or interrupted from its last checkpoint (DIR/checkpoint.bin).
@@ -88,7 +111,7 @@ enum Command {
         /// The run's output directory.
         dir: PathBuf,
         /// Threads (default: those of the original run).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = positive_count)]
         threads: Option<usize>,
     },
     /// Validate a case and print what a run would do, running nothing.
@@ -99,8 +122,11 @@ enum Command {
         #[arg(long, value_enum, default_value = "sph")]
         solver: SolverChoice,
         /// H/dx for the SPH, nodes per wavelength for the BEM.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = positive_number)]
         resolution: Option<f64>,
+        /// End time (s), as `nwt run --t-end`.
+        #[arg(long, allow_negative_numbers = true, value_parser = positive_number)]
+        t_end: Option<f64>,
         /// Override a case field (repeatable).
         #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
         set: Vec<String>,
@@ -114,10 +140,17 @@ enum Command {
     },
     /// List the bundled cases.
     List,
+    /// Print a case's TOML (a bundled case's, to copy and change: `nwt show dw_01 > my.toml`).
+    Show {
+        /// Bundled case name (or a case file).
+        case: String,
+    },
     /// Run the BEM and the SPH at each resolution and compare them (eps_R, eq. B.3;
     /// eps_21, eps_32 and C, eq. B.2; Biesel; cost), as Markdown, CSV and figures in --out.
+    /// The case needs a wave maker, [sph] and [bem] (the regular waves dw_*, iw_*, sw_*).
     Compare {
-        /// Case file or bundled case name (it needs [sph] and [bem]).
+        /// Case file or bundled case name: a wave-maker case with [sph] and [bem]
+        /// (the regular waves, `nwt list`); a standing or solitary wave cannot be compared.
         case: String,
         /// SPH resolutions H/dx, increasing, comma separated.
         #[arg(long, value_delimiter = ',', default_value = "20,40,80")]
@@ -126,10 +159,10 @@ enum Command {
         #[arg(long)]
         bem_resolution: Option<u32>,
         /// End time (s) of every run, replacing the case's t_end and its snapshot.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = positive_number)]
         t_end: Option<f64>,
         /// Threads (default: all cores).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = positive_count)]
         threads: Option<usize>,
         /// Override a case field of every run (repeatable).
         #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
@@ -147,16 +180,16 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Threads (default: all cores).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = positive_count)]
         threads: Option<usize>,
         /// Largest H/dx of the resolution study (Fig. 3: 60, 120, 240, 480).
         #[arg(long, default_value_t = 240)]
         max_resolution: u32,
         /// Simulated time in wave periods (standing-wave).
-        #[arg(long, default_value_t = 10.0)]
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true, value_parser = positive_number)]
         periods: f64,
         /// Table: the SPH's H/dx as this fraction of the paper's.
-        #[arg(long, default_value_t = 0.25)]
+        #[arg(long, default_value_t = 0.25, allow_negative_numbers = true, value_parser = positive_number)]
         scale: f64,
         /// Table: the smallest H/dx used whatever the scale.
         #[arg(long, default_value_t = 8)]
@@ -183,10 +216,10 @@ enum Command {
         #[arg(long)]
         resolution: Option<String>,
         /// End time (s) of every run.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = positive_number)]
         t_end: Option<f64>,
         /// Threads of each run (default: all cores).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = positive_count)]
         threads: Option<usize>,
         /// Run only shard I of N (0 <= I < N): the runs whose index is I modulo N.
         #[arg(long, value_name = "I/N")]
@@ -212,7 +245,7 @@ enum Command {
         #[arg(long, default_value_t = 20)]
         steps: u64,
         /// Threads (default: all cores).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = positive_count)]
         threads: Option<usize>,
     },
 }
@@ -241,13 +274,18 @@ pub fn resolve_case(arg: &str) -> CaseSource {
     CaseSource::resolve(arg)
 }
 
+/// Loads a case argument with `--set` and `--resolution` applied; the error is the
+/// one line to print (a missing case says so and names the nearest bundled one).
 fn load(
     case: &str,
     set: &[String],
     resolution: Option<f64>,
     solver: SolverChoice,
-) -> Result<Case, CaseError> {
+) -> Result<Case, String> {
     let source = resolve_case(case);
+    if let Some(why) = source.missing(case) {
+        return Err(why);
+    }
     let mut set = set.to_vec();
     if let Some(r) = resolution {
         match solver {
@@ -255,15 +293,50 @@ fn load(
             SolverChoice::Bem => set.push(format!("bem.nodes_per_wavelength={r}")),
         }
     }
-    source.load(&set)
+    source.load(&set).map_err(|e| e.to_string())
 }
 
-/// Applies `--t-end`: snapshots after the new end are dropped (they would never be reached).
+/// What a run of `case` with `solver` refuses at its set-up, found by building the
+/// solver's initial state as the run does (the BEM's nodes, the SPH's particles; the
+/// coupled run both), before anything is written. Returns the SPH particles the
+/// set-up made, if it made them. The SPH alone is built only when the adviser puts
+/// it under a gigabyte, so that `nwt check` of a large case stays cheap.
+fn set_up(case: &Case, solver: SolverChoice, advice: &tank::advice::Advice) -> Result<Option<u64>, String> {
+    let refuse = |e: &dyn std::fmt::Display| format!("{}: --solver {}: {e}", case.name, solver.name());
+    match solver {
+        SolverChoice::Bem => bem::Simulation::new(case, None)
+            .map(|_| None)
+            .map_err(|e| refuse(&e)),
+        SolverChoice::Coupled => coupling::Coupled::new(case, None, None)
+            .map(|c| Some(c.sph.particles() as u64))
+            .map_err(|e| refuse(&e)),
+        SolverChoice::Sph => {
+            if advice.cost.sph_memory.is_some_and(|m| m > 1e9) {
+                return Ok(None);
+            }
+            sph::Solver::from_case(case)
+                .map(|s| Some(s.particles() as u64))
+                .map_err(|e| refuse(&e))
+        }
+    }
+}
+
+/// Applies `--t-end`: snapshots after the new end are dropped (they would never be
+/// reached) and, if any was, one is taken at the new end instead, so that a shortened
+/// run still ends with its free surface (and particles).
 fn with_t_end(mut case: Case, t_end: Option<f64>) -> Result<Case, CaseError> {
     if let Some(t) = t_end {
         case.output.t_end = t;
-        case.output.snapshots.retain(|&s| s <= t);
-        case.output.particle_snapshots.retain(|&s| s <= t);
+        for times in [&mut case.output.snapshots, &mut case.output.particle_snapshots] {
+            let before = times.len();
+            times.retain(|&s| s <= t);
+            if times.len() < before && times.last() != Some(&t) {
+                times.push(t);
+            }
+        }
+        if case.output.interval > t {
+            case.output.interval = t;
+        }
         case.validate("--t-end")?;
     }
     Ok(case)
@@ -360,11 +433,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
             checkpoint_every,
             max_wall_time,
         } => {
-            let case =
-                match load(&case, &set, resolution, solver).and_then(|c| with_t_end(c, t_end)) {
-                    Ok(c) => c,
-                    Err(e) => return Ok(bad_input(e)),
-                };
+            let case = match load(&case, &set, resolution, solver)
+                .and_then(|c| with_t_end(c, t_end).map_err(|e| e.to_string()))
+            {
+                Ok(c) => c,
+                Err(e) => return Ok(bad_input(e)),
+            };
             if let Some(c) = checkpoint_every {
                 if !(c.is_finite() && c > 0.0) {
                     return Ok(bad_input(format!(
@@ -426,6 +500,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
             if let Some(why) = tank::limits::refusals(&case, &advice, &bounds).first() {
                 return Ok(bad_input(format!("{}: {why}", case.name)));
             }
+            if let Err(why) = set_up(&case, solver, &advice) {
+                return Ok(bad_input(why));
+            }
             if let Some(l) = tank::limits::long_run(&advice) {
                 eprintln!("caution: {l}");
             }
@@ -457,11 +534,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
             case,
             solver,
             resolution,
+            t_end,
             set,
             json,
             calibrate,
         } => {
-            let case = match load(&case, &set, resolution, solver) {
+            let case = match load(&case, &set, resolution, solver)
+                .and_then(|c| with_t_end(c, t_end).map_err(|e| e.to_string()))
+            {
                 Ok(c) => c,
                 Err(e) => return Ok(bad_input(e)),
             };
@@ -474,18 +554,29 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 );
                 let _ = costs;
             }
-            let advice = crate::report::advise(&case, advice_solver(solver));
+            let mut advice = crate::report::advise(&case, advice_solver(solver));
             let bounds = tank::limits::Bounds {
                 memory: crate::report::machine_memory(),
                 ..Default::default()
             };
-            let refusals = tank::limits::refusals(&case, &advice, &bounds);
+            let mut refusals = tank::limits::refusals(&case, &advice, &bounds);
+            let mut particles = None;
+            if refusals.is_empty() {
+                // The run's own set-up: what it refuses, and the particles it makes.
+                match set_up(&case, solver, &advice) {
+                    Ok(p) => particles = p,
+                    Err(why) => refusals.push(why),
+                }
+            }
+            if let (Some(p), Some(q)) = (particles, advice.sph.as_mut()) {
+                q.particles = p;
+            }
             if json {
                 let mut v = serde_json::to_value(&advice)?;
                 v["refusals"] = serde_json::json!(refusals);
                 outln!("{}", serde_json::to_string_pretty(&v)?);
             } else {
-                out!("{}", crate::report::describe(&case, solver));
+                out!("{}", crate::report::describe(&case, solver, particles));
                 outln!();
                 out!("{}", tank::advice::render_table(&advice));
                 if let Some(l) = tank::limits::long_run(&advice) {
@@ -500,6 +591,17 @@ fn run(cli: Cli) -> Result<ExitCode> {
             } else {
                 ExitCode::from(EXIT_BAD_INPUT)
             })
+        }
+        Command::Show { case } => {
+            let source = resolve_case(&case);
+            if let Some(why) = source.missing(&case) {
+                return Ok(bad_input(why));
+            }
+            match source.text() {
+                Ok(t) => out!("{t}"),
+                Err(e) => return Ok(bad_input(format!("{}: cannot read: {e}", source.display()))),
+            }
+            Ok(ExitCode::SUCCESS)
         }
         Command::List => {
             outln!(
@@ -579,6 +681,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
             out,
         } => {
             let source = resolve_case(&case);
+            if let Some(why) = source.missing(&case) {
+                return Ok(bad_input(why));
+            }
             // Validate everything before any run: each resolution's case must load.
             if resolutions.is_empty() || resolutions.windows(2).any(|w| w[1] <= w[0]) {
                 return Ok(bad_input(format!(
@@ -683,8 +788,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 outln!("{}", p.display());
                 return Ok(ExitCode::SUCCESS);
             }
+            let source = resolve_case(&case);
+            if let Some(why) = source.missing(&case) {
+                return Ok(bad_input(why));
+            }
             let plan = crate::sweep::SweepPlan {
-                case: resolve_case(&case),
+                case: source,
                 solver,
                 axes,
                 fixed,
@@ -711,6 +820,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Plot { dir } => {
+            if !dir.join("summary.json").is_file() && !dir.join("probes.csv").is_file() {
+                return Ok(bad_input(format!(
+                    "{}: not a run's output directory (no summary.json or probes.csv there); give the --out of a `nwt run`",
+                    dir.display()
+                )));
+            }
             let written = crate::report::plot_run(&dir)?;
             for w in written {
                 outln!("{}", w.display());

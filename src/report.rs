@@ -30,7 +30,9 @@ pub fn bundled_cases() -> Result<Vec<(String, String)>> {
 }
 
 /// Derived quantities of a case, as `nwt check` prints them.
-pub fn describe(case: &Case, solver: SolverChoice) -> String {
+/// `particles` is the count the run's set-up made (the coupled run's SPH covers
+/// [x_c, L] and its buffer), if it was built; else the whole tank's lattice.
+pub fn describe(case: &Case, solver: SolverChoice, particles: Option<u64>) -> String {
     let mut s = String::new();
     let h = case.depth();
     let g = case.gravity();
@@ -61,7 +63,9 @@ pub fn describe(case: &Case, solver: SolverChoice) -> String {
             let c0 = sp.c0_factor * (g * h).sqrt();
             let hk = sp.h_over_dx * dx;
             let dt = case.sph_dt().unwrap_or(Real::NAN);
-            let n = (case.tank.length / dx).round() * (h / dx).round();
+            let n = particles.map_or((case.tank.length / dx).round() * (h / dx).round(), |p| {
+                p as Real
+            });
             let steps = (case.output.t_end / dt).ceil();
             let nu = theory::sph_viscosity(sp.alpha, c0, hk);
             let _ = writeln!(s, "  sph: H/dx = {}, dx = {dx:.5} m, h/dx = {:.4}, particles = {n}, c0 = {c0:.3} m/s, dt = {dt:.4e} s, steps = {steps}", sp.resolution, sp.h_over_dx);

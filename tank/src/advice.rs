@@ -1405,7 +1405,15 @@ pub fn render_table(advice: &Advice) -> String {
         );
         row(
             "amplitude A",
-            format!("{} m (eps = 2A/H = {})", num(w.amplitude), num(w.eps)),
+            match w.source {
+                // A solitary wave is all crest: its height is its amplitude.
+                WaveSource::Solitary => format!(
+                    "{} m (a solitary wave: height H_w = A, eps = A/H = {})",
+                    num(w.amplitude),
+                    num(w.eps)
+                ),
+                _ => format!("{} m (eps = 2A/H = {})", num(w.amplitude), num(w.eps)),
+            },
         );
         let regime = match w.regime {
             Regime::Deep => "deep water, mu > 3",

@@ -699,6 +699,100 @@ pub enum CaseError {
     },
 }
 
+/// What toml or serde said, on one line, with the dotted key it is about and, for an
+/// unknown key, the nearest known one.
+fn parse_message(text: &str, e: &toml::de::Error) -> String {
+    let message = e.message().replace('\n', " ").trim().to_owned();
+    let key = e.span().and_then(|s| key_at(text, s.start));
+    let mut out = match &key {
+        Some(k) if !message.starts_with("unknown field") => format!("{k}: {message}"),
+        _ => message.clone(),
+    };
+    if let Some(rest) = message.strip_prefix("unknown field `") {
+        let (word, expected) = rest.split_once('`').unwrap_or((rest, ""));
+        let known: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
+        if let Some(near) = nearest(word, known.iter().copied()) {
+            let table = key
+                .as_deref()
+                .and_then(|k| k.rsplit_once('.'))
+                .map_or(String::new(), |(t, _)| format!("{t}."));
+            out = format!("{out}; did you mean {table}{near}?");
+        }
+    }
+    out.replace("expected f64", "expected a number")
+}
+
+/// The dotted key (`tank.depth`) of the `key = value` line holding byte `offset`, its
+/// table from the last `[header]` above it.
+fn key_at(text: &str, offset: usize) -> Option<String> {
+    let offset = offset.min(text.len());
+    let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
+    let key = text[start..end].split_once('=')?.0.trim().trim_matches('"');
+    if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
+        return None;
+    }
+    let table = text[..start].lines().rev().map(str::trim).find_map(|l| {
+        l.strip_prefix('[')
+            .map(|h| h.trim_start_matches('[').trim_end_matches(']').trim().to_owned())
+    });
+    Some(match table {
+        Some(t) if !t.is_empty() => format!("{t}.{key}"),
+        _ => key.to_owned(),
+    })
+}
+
+/// The candidate nearest `word` by edit distance, if it is close (at most a third of
+/// the word's letters wrong, at least one allowed).
+pub fn nearest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let limit = (word.chars().count() / 3).max(1);
+    candidates
+        .into_iter()
+        .map(|c| (edit_distance(word, c), c))
+        .filter(|&(d, _)| d <= limit)
+        .min_by_key(|&(d, _)| d)
+        .map(|(_, c)| c)
+}
+
+/// Levenshtein distance: insertions, deletions and substitutions of characters.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diag = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let next = (diag + usize::from(ca != cb)).min(row[j] + 1).min(row[j + 1] + 1);
+            diag = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
+}
+
+/// The resolutions H/dx nearest `r` that make the tank `length` a whole number of
+/// spacings dx = `depth`/H/dx, as a sentence for the error that refuses `r`.
+fn whole_resolutions(length: Real, depth: Real, r: Real) -> String {
+    let ok = |c: Real| {
+        let n = length * c / depth;
+        (n - n.round()).abs() <= 1e-6 * n.max(1.0)
+    };
+    let below = (1..=200)
+        .map(|k| r.floor() - k as Real + 1.0)
+        .find(|&c| c >= 4.0 && c < r && ok(c));
+    let above = (1..=200).map(|k| r.ceil() + k as Real - 1.0).find(|&c| c > r && ok(c));
+    let step = |c: Real| format!("sph.resolution = {}", crate::math::show(c));
+    match (below, above) {
+        (Some(b), Some(a)) => format!("the nearest whole H/dx that fit are {} and {}", step(b), step(a)),
+        (Some(b), None) => format!("the nearest whole H/dx that fits is {}", step(b)),
+        (None, Some(a)) => format!("the nearest whole H/dx that fits is {}", step(a)),
+        (None, None) => format!(
+            "H/dx must be a whole multiple of H/L = {}",
+            crate::math::show(depth / length)
+        ),
+    }
+}
+
 fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let offset = offset.min(text.len());
     let before = &text[..offset];
@@ -769,16 +863,31 @@ impl Case {
     }
 
     /// Parses a case from TOML text (`file` names it in errors). Does not validate.
+    /// An error that only the overrides bring is given as the first `--set` that brings
+    /// it; an error in the file names its line, column and dotted key.
     pub fn parse(text: &str, file: &str, overrides: &[String]) -> Result<Self, CaseError> {
-        let text = apply_overrides(text, overrides)?;
-        toml::from_str::<Case>(&text).map_err(|e| {
-            let (line, column) = e.span().map_or((0, 0), |s| line_column(&text, s.start));
-            CaseError::Parse {
-                file: file.to_owned(),
-                line,
-                column,
-                message: e.message().replace('\n', " ").trim().to_owned(),
+        let edited = apply_overrides(text, overrides)?;
+        let e = match toml::from_str::<Case>(&edited) {
+            Ok(c) => return Ok(c),
+            Err(e) => e,
+        };
+        if !overrides.is_empty() && toml::from_str::<Case>(text).is_ok() {
+            for i in 0..overrides.len() {
+                let t = apply_overrides(text, &overrides[..=i])?;
+                if let Err(e) = toml::from_str::<Case>(&t) {
+                    return Err(CaseError::Override {
+                        assignment: overrides[i].clone(),
+                        reason: parse_message(&t, &e),
+                    });
+                }
             }
+        }
+        let (line, column) = e.span().map_or((0, 0), |s| line_column(&edited, s.start));
+        Err(CaseError::Parse {
+            file: file.to_owned(),
+            line,
+            column,
+            message: parse_message(&edited, &e),
         })
     }
 
@@ -1063,7 +1172,11 @@ impl Case {
                 return Err(bad(
                     "sph.resolution",
                     s.resolution,
-                    &format!("the tank length {} m is not a whole number of particle spacings dx = {dx} m", t.length),
+                    &format!(
+                        "the tank length {} m is not a whole number of particle spacings dx = {dx} m; {}",
+                        t.length,
+                        whole_resolutions(t.length, h, s.resolution)
+                    ),
                 ));
             }
             if !(1.0..=3.0).contains(&s.h_over_dx) {
@@ -1375,22 +1488,34 @@ impl Case {
         let o = &self.output;
         finite_pos("output.t_end", o.t_end)?;
         finite_pos("output.interval", o.interval)?;
-        for (i, &s) in o.snapshots.iter().enumerate() {
-            if !s.is_finite() || s < 0.0 || s > o.t_end {
-                return Err(bad(
-                    &format!("output.snapshots[{i}]"),
-                    s,
-                    "a snapshot time must lie in [0, t_end]",
-                ));
-            }
+        if o.interval > o.t_end {
+            return Err(bad(
+                "output.interval",
+                o.interval,
+                &format!(
+                    "the output interval is longer than output.t_end = {} s: probes.csv and energy.csv would hold a single row",
+                    crate::math::show(o.t_end)
+                ),
+            ));
         }
-        for (i, &s) in o.particle_snapshots.iter().enumerate() {
-            if !s.is_finite() || s < 0.0 || s > o.t_end {
-                return Err(bad(
-                    &format!("output.particle_snapshots[{i}]"),
-                    s,
-                    "a snapshot time must lie in [0, t_end]",
-                ));
+        for (key, times) in [
+            ("output.snapshots", &o.snapshots),
+            ("output.particle_snapshots", &o.particle_snapshots),
+        ] {
+            for (i, &s) in times.iter().enumerate() {
+                if !s.is_finite() || s < 0.0 || s > o.t_end {
+                    return Err(bad(
+                        &format!("{key}[{i}]"),
+                        s,
+                        &format!(
+                            "a snapshot time must lie in [0, output.t_end = {} s]; set {key} as well \
+                             (e.g. --set {key}=[{}]), or shorten the run with --t-end, which drops \
+                             the later snapshots and writes one at its end",
+                            crate::math::show(o.t_end),
+                            crate::math::show(o.t_end)
+                        ),
+                    ));
+                }
             }
         }
         for (i, p) in o.probes.iter().enumerate() {
