@@ -21,14 +21,14 @@ const LAB_RUNUP: [(Real, Real); 2] = [(0.294, 0.542), (0.298, 0.551)];
 /// eta/d), read from the benchmark's profiles (BP4 `profs.tgz`).
 const LAB_CREST: [(Real, Real, Real); 2] = [(15.0, 8.4, 0.313), (20.0, 3.66, 0.317)];
 
-struct Run {
-    slug: String,
-    solver: &'static str,
-    file: &'static str,
-    resolution: u32,
+pub(crate) struct Run {
+    pub(crate) slug: String,
+    pub(crate) solver: &'static str,
+    pub(crate) file: &'static str,
+    pub(crate) resolution: u32,
 }
 
-fn runs(sph_resolutions: &[u32], bem_resolutions: &[u32]) -> Vec<Run> {
+pub(crate) fn runs(sph_resolutions: &[u32], bem_resolutions: &[u32]) -> Vec<Run> {
     let mut v: Vec<Run> = bem_resolutions
         .iter()
         .map(|&n| Run {

@@ -55,9 +55,8 @@ impl CaseSource {
             }
         }
         // A bare name in a subfolder ("synolakis_03" for "beach/synolakis_03"), if only one has it.
-        let mut same = cases().filter(|(n, _)| {
-            Path::new(n).file_stem().and_then(|s| s.to_str()) == Some(stem)
-        });
+        let mut same = cases()
+            .filter(|(n, _)| Path::new(n).file_stem().and_then(|s| s.to_str()) == Some(stem));
         if let (Some((n, t)), None) = (same.next(), same.next()) {
             return Self::Bundled(n, t);
         }

@@ -24,10 +24,7 @@ struct Cli {
 /// A positive, finite number (seconds, H/dx, ...). Negative numbers reach it
 /// (`allow_negative_numbers`), so that the message says what is wrong with them.
 fn positive_number(s: &str) -> Result<f64, String> {
-    let v: f64 = s
-        .trim()
-        .parse()
-        .map_err(|_| "not a number".to_owned())?;
+    let v: f64 = s.trim().parse().map_err(|_| "not a number".to_owned())?;
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
@@ -200,6 +197,13 @@ enum Command {
         /// Table: only these cases (comma separated, e.g. dw_01,iw_04).
         #[arg(long, value_delimiter = ',')]
         cases: Vec<String>,
+        /// The report's smallest runs, a minute or two in all: every table and figure,
+        /// at resolutions too coarse to validate anything (see the report's README).
+        #[arg(long, conflicts_with_all = ["max_resolution", "periods", "scale", "min_resolution", "bem_resolution"])]
+        quick: bool,
+        /// List the runs and their estimated wall time, and run nothing.
+        #[arg(long)]
+        dry_run: bool,
     },
     /// Run the cross product of parameter values, one folder per run, and a summary
     /// CSV (DIR/sweep.csv). Runs are sequential, each with all --threads.
@@ -301,8 +305,13 @@ fn load(
 /// coupled run both), before anything is written. Returns the SPH particles the
 /// set-up made, if it made them. The SPH alone is built only when the adviser puts
 /// it under a gigabyte, so that `nwt check` of a large case stays cheap.
-fn set_up(case: &Case, solver: SolverChoice, advice: &tank::advice::Advice) -> Result<Option<u64>, String> {
-    let refuse = |e: &dyn std::fmt::Display| format!("{}: --solver {}: {e}", case.name, solver.name());
+pub(crate) fn set_up(
+    case: &Case,
+    solver: SolverChoice,
+    advice: &tank::advice::Advice,
+) -> Result<Option<u64>, String> {
+    let refuse =
+        |e: &dyn std::fmt::Display| format!("{}: --solver {}: {e}", case.name, solver.name());
     match solver {
         SolverChoice::Bem => bem::Simulation::new(case, None)
             .map(|_| None)
@@ -327,7 +336,10 @@ fn set_up(case: &Case, solver: SolverChoice, advice: &tank::advice::Advice) -> R
 fn with_t_end(mut case: Case, t_end: Option<f64>) -> Result<Case, CaseError> {
     if let Some(t) = t_end {
         case.output.t_end = t;
-        for times in [&mut case.output.snapshots, &mut case.output.particle_snapshots] {
+        for times in [
+            &mut case.output.snapshots,
+            &mut case.output.particle_snapshots,
+        ] {
             let before = times.len();
             times.retain(|&s| s <= t);
             if times.len() < before && times.last() != Some(&t) {
@@ -351,7 +363,7 @@ fn pool(threads: Option<usize>) -> Result<(rayon::ThreadPool, usize)> {
     Ok((p, n))
 }
 
-fn advice_solver(solver: SolverChoice) -> tank::advice::Solver {
+pub(crate) fn advice_solver(solver: SolverChoice) -> tank::advice::Solver {
     match solver {
         SolverChoice::Sph => tank::advice::Solver::Sph,
         SolverChoice::Bem => tank::advice::Solver::Bem,
@@ -623,12 +635,89 @@ fn run(cli: Cli) -> Result<ExitCode> {
             min_resolution,
             bem_resolution,
             cases,
+            quick,
+            dry_run,
         } => {
+            // The quick sets: each report's smallest runs.
+            let (max_resolution, bem_resolution, scale, min_resolution) = if quick {
+                (10, Some(30), 0.01, 8)
+            } else {
+                (max_resolution, bem_resolution, scale, min_resolution)
+            };
+            let cases = if quick && cases.is_empty() && which == ReportKind::Table {
+                vec!["dw_01".to_owned()]
+            } else {
+                cases
+            };
+            let standing = if quick {
+                crate::report::StandingPlan {
+                    fig2: 60,
+                    fig3: vec![30, 60],
+                    periods: 2.0,
+                    options: "--quick".to_owned(),
+                }
+            } else {
+                // Fig. 2 at the paper's H/dx = 120, or at --max-resolution below it.
+                let fig2 = max_resolution.min(120);
+                let mut fig3: Vec<u32> = [60, 120, 240, 480]
+                    .into_iter()
+                    .filter(|&r| r <= max_resolution)
+                    .collect();
+                if fig3.is_empty() {
+                    fig3.push(fig2);
+                }
+                crate::report::StandingPlan {
+                    fig2,
+                    fig3,
+                    periods,
+                    options: format!("--max-resolution {max_resolution} --periods {periods}"),
+                }
+            };
+            let packet_res: Vec<u32> = if quick {
+                vec![10]
+            } else {
+                [25, 50, 100, 200]
+                    .into_iter()
+                    .filter(|&r| r <= max_resolution)
+                    .collect()
+            };
+            let beach_sph: Vec<u32> = if quick {
+                vec![10]
+            } else {
+                [25, 35, 50]
+                    .into_iter()
+                    .filter(|&r| r <= max_resolution)
+                    .collect()
+            };
+            let beach_bem = bem_resolution.map_or(vec![50, 100, 200], |b| vec![b]);
+            let name = which
+                .to_possible_value()
+                .map_or_else(|| "report".to_owned(), |v| v.get_name().to_owned());
+            let planned = match which {
+                ReportKind::StandingWave => crate::plan::standing_wave(&standing),
+                ReportKind::Table => {
+                    crate::plan::table(scale, min_resolution.max(4), bem_resolution, &cases)
+                }
+                ReportKind::Stability => crate::plan::stability(),
+                ReportKind::Packet => crate::plan::packet(&packet_res),
+                ReportKind::Beach => crate::plan::beach(&beach_sph, &beach_bem),
+            };
+            let planned = match planned {
+                Ok(p) => p,
+                Err(e) => return Ok(bad_input(format!("{e:#}"))),
+            };
+            let n_threads = threads
+                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            if dry_run {
+                out!("{}", crate::plan::listing(&name, &planned, n_threads));
+                return Ok(ExitCode::SUCCESS);
+            }
+            eprintln!("{}", crate::plan::summary_line(&name, &planned, n_threads));
             let (pool, n) = pool(threads)?;
             match which {
                 ReportKind::StandingWave => {
                     let out = out.unwrap_or_else(|| PathBuf::from("out/reports/standing-wave"));
-                    crate::report::standing_wave(&out, &pool, n, max_resolution, periods)?;
+                    crate::report::standing_wave(&out, &pool, n, &standing)?;
                 }
                 ReportKind::Table => {
                     if !(scale.is_finite() && scale > 0.0) {
@@ -653,20 +742,11 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 }
                 ReportKind::Packet => {
                     let out = out.unwrap_or_else(|| PathBuf::from("out/reports/packet"));
-                    let res: Vec<u32> = [25, 50, 100, 200]
-                        .into_iter()
-                        .filter(|&r| r <= max_resolution)
-                        .collect();
-                    crate::packet_report::packet(&out, &pool, n, &res)?;
+                    crate::packet_report::packet(&out, &pool, n, &packet_res)?;
                 }
                 ReportKind::Beach => {
                     let out = out.unwrap_or_else(|| PathBuf::from("out/reports/beach"));
-                    let sph: Vec<u32> = [25, 35, 50]
-                        .into_iter()
-                        .filter(|&r| r <= max_resolution)
-                        .collect();
-                    let bem = bem_resolution.map_or(vec![50, 100, 200], |b| vec![b]);
-                    crate::beach_report::beach(&out, &pool, n, &sph, &bem)?;
+                    crate::beach_report::beach(&out, &pool, n, &beach_sph, &beach_bem)?;
                 }
             }
             Ok(ExitCode::SUCCESS)

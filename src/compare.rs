@@ -250,6 +250,22 @@ fn steady_window(case: &Case, x: Real) -> (Real, Real) {
     (t0, t1)
 }
 
+/// Whether the wave reaches a probe in its BEM record: its largest |eta| is at least
+/// a tenth of the wave's height (Biesel's H_w).
+fn reached(record: &Signal, wave_height: Real) -> bool {
+    record.f.iter().fold(0.0, |m: Real, v| m.max(v.abs())) >= 0.1 * wave_height
+}
+
+/// The steady window as the tables show it: "t0 to t1", or "none" when the
+/// reflection or t_end comes before the steady waves.
+fn window_text(t0: Real, t1: Real) -> String {
+    if t1 > t0 {
+        format!("{} to {}", fmt(t0, 1), fmt(t1, 1))
+    } else {
+        "none".to_owned()
+    }
+}
+
 fn height_in(record: &Signal, window: (Real, Real)) -> Real {
     mean_wave_height(record, window.0, window.1).map_or(Real::NAN, |(h, _)| h)
 }
@@ -333,11 +349,19 @@ pub fn compare_case(
             &format!("{name} SPH H/dx = {r}"),
         )?;
         let run = load_result(&dir, s)?;
+        // At a probe the wave does not reach before t_end, eq. B.3 divides by the
+        // BEM's near-still record: no error is given there (NaN, "-" in the tables).
         let eps_probes = run
             .probes
             .iter()
             .zip(&bem.probes)
-            .map(|(f, fb)| relative_error(f, fb, None))
+            .map(|(f, fb)| {
+                if reached(fb, biesel_height) {
+                    relative_error(f, fb, None)
+                } else {
+                    Real::NAN
+                }
+            })
             .collect();
         let heights = run
             .probes
@@ -377,7 +401,11 @@ pub fn compare_case(
     let convergence = convergence_table(&sph, snapshot_time);
     let cmp = Comparison {
         case: name,
-        case_file: source.display(),
+        case_file: match source {
+            // The name `nwt compare` takes for it, so that the README's command can be pasted.
+            CaseSource::Bundled(n, _) => n.trim_end_matches(".toml").to_owned(),
+            CaseSource::File(p) => p.display().to_string(),
+        },
         bem,
         sph,
         snapshot_time,
@@ -668,7 +696,7 @@ fn write_comparison(
                 p,
             );
         }
-        line_figure(
+        crate::plot::line_figure_axes(
             &out.join("error_vs_wall_time"),
             &format!(
                 "{}: SPH error against the BEM vs wall time ({} threads)",
@@ -678,7 +706,11 @@ fn write_comparison(
             "SPH wall time (s)",
             "eps_R (eq. B.3)",
             &series,
-            true,
+            crate::plot::Axes {
+                log_x: true,
+                log_y: true,
+                y_range: None,
+            },
         )?;
         figures.push((
             "Error against run time (one point per resolution)",
@@ -763,7 +795,17 @@ fn write_comparison(
         }
         md.push('\n');
     }
-    if !cmp.convergence.is_empty() {
+    if cmp
+        .sph
+        .iter()
+        .any(|r| r.eps_probes.iter().any(|e| e.is_nan()))
+    {
+        let _ = writeln!(md, "\n\"-\" at a probe: the wave does not reach it before t_end (the BEM's record stays under a tenth of H_w there), so eq. B.3 has nothing to compare.");
+    }
+    if cmp.convergence.is_empty() {
+        let _ = writeln!(md, "\n## Convergence (eq. B.1-B.2)\n");
+        let _ = writeln!(md, "C needs three resolutions (eps_21 and eps_32); this comparison has {}, so `convergence.csv` holds only its header. Give three or more to `--resolutions`.", cmp.sph.len());
+    } else {
         let _ = writeln!(md, "\n## Convergence (eq. B.1-B.2)\n");
         let _ = writeln!(md, "eps_21 = int |f_1 - f_2| between successive resolutions; C = log(eps_21/eps_32)/log(r3/r2), positive when the SPH converges.\n");
         let _ = writeln!(
@@ -788,7 +830,7 @@ fn write_comparison(
         md,
         "\n## Wave height against Biesel's linear transfer function\n"
     );
-    let _ = writeln!(md, "Biesel: H_w = {:.5} m (H_w/H = {:.4}). Measured: mean zero-up-crossing height in the window of steady waves at each probe (from x/c_g + tau + T to t_end or to one period before the end wall's reflection returns). The shallow cases are nonlinear and are not expected to follow it.\n", cmp.biesel_height, cmp.biesel_height / h);
+    let _ = writeln!(md, "Biesel: H_w = {:.5} m (H_w/H = {:.4}). Measured: mean zero-up-crossing height in the window of steady waves at each probe (from x/c_g + tau + T to t_end or to one period before the end wall's reflection returns; \"none\" where that comes first, and no height is measured). The shallow cases are nonlinear and are not expected to follow it.\n", cmp.biesel_height, cmp.biesel_height / h);
     let _ = write!(md, "| probe | x/H | window t sqrt(g/H) | BEM H_w/Biesel |");
     for r in &cmp.sph {
         let _ = write!(md, " SPH {} H_w/Biesel |", r.resolution);
@@ -800,10 +842,9 @@ fn write_comparison(
         let (t0, t1) = cmp.windows[p];
         let _ = write!(
             md,
-            "| {name} | {:.2} | {}-{} | {} |",
+            "| {name} | {:.2} | {} | {} |",
             cmp.probe_x[p] / h,
-            fmt(t0 / ts, 1),
-            fmt(t1 / ts, 1),
+            window_text(t0 / ts, t1 / ts),
             fmt(cmp.bem_heights[p] / cmp.biesel_height, 3)
         );
         for r in &cmp.sph {
@@ -888,7 +929,7 @@ pub fn report_table(
 
 /// The H/dx nearest to `target` (at least `min`) whose lattice fills the tank:
 /// L/dx a whole number, as the SPH requires (23.9 H tanks take multiples of 10).
-fn table_resolution(target: Real, min: u32, length_over_depth: Real) -> u32 {
+pub(crate) fn table_resolution(target: Real, min: u32, length_over_depth: Real) -> u32 {
     let fits = |r: u32| {
         let n = length_over_depth * r as Real;
         (n - n.round()).abs() < 1e-6

@@ -17,6 +17,7 @@ mod bundled;
 mod cli;
 mod compare;
 mod packet_report;
+mod plan;
 mod plot;
 mod report;
 mod resume;

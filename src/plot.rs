@@ -29,14 +29,75 @@ pub struct Series {
     pub dashed: bool,
 }
 
-const PALETTE: [RGBColor; 6] = [
+const PALETTE: [RGBColor; 11] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
     RGBColor(255, 127, 14),
     RGBColor(0, 0, 0),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
 ];
+
+/// A series with this few points is drawn with a marker at each point.
+const MARKED_POINTS: usize = 12;
+
+/// Tick values for a logarithmic axis over [lo, hi] (lo > 0): 1, 2, 5 times the
+/// powers of ten inside it (only the powers over more than three decades), so that
+/// every axis, also one below 1 or within a decade, has labelled ticks.
+pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        return vec![];
+    }
+    let (d0, d1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let mantissas: &[f64] = if d1 - d0 > 3 {
+        &[1.0]
+    } else {
+        &[1.0, 2.0, 5.0]
+    };
+    let mut v: Vec<f64> = (d0..=d1)
+        .flat_map(|d| mantissas.iter().map(move |m| m * 10f64.powi(d)))
+        .filter(|&t| t >= lo * (1.0 - 1e-9) && t <= hi * (1.0 + 1e-9))
+        .collect();
+    if v.len() < 2 {
+        // Within less than a factor 2 to 5: the ends, to two significant digits.
+        let round = |x: f64| {
+            let p = 10f64.powi(x.log10().floor() as i32 - 1);
+            (x / p).round() * p
+        };
+        v = vec![round(lo), round(hi)];
+        v.dedup();
+    }
+    v
+}
+
+/// The corner of the plot (x and y as fractions of the axes) with the fewest points
+/// under a legend box of `rows` lines, for the legend.
+fn legend_corner(points: &[(f64, f64)], rows: usize) -> SeriesLabelPosition {
+    let w = 0.45;
+    let h = (0.07 * rows as f64 + 0.05).min(0.9);
+    let corners = [
+        (SeriesLabelPosition::UpperRight, 1.0 - w, 1.0 - h),
+        (SeriesLabelPosition::UpperLeft, 0.0, 1.0 - h),
+        (SeriesLabelPosition::LowerRight, 1.0 - w, 0.0),
+        (SeriesLabelPosition::LowerLeft, 0.0, 0.0),
+    ];
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for (pos, x0, y0) in corners {
+        let n = points
+            .iter()
+            .filter(|&&(x, y)| x >= x0 && x <= x0 + w && y >= y0 && y <= y0 + h)
+            .count();
+        if n < best.0 {
+            best = (n, pos);
+        }
+    }
+    best.1
+}
 
 /// A line figure written to `<base>.png` and `<base>.svg`.
 pub fn line_figure(
@@ -47,16 +108,43 @@ pub fn line_figure(
     series: &[Series],
     log_y: bool,
 ) -> Result<()> {
+    let axes = Axes {
+        log_y,
+        ..Axes::default()
+    };
+    line_figure_axes(base, title, xlabel, ylabel, series, axes)
+}
+
+/// How a figure's axes are laid.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Axes {
+    /// Logarithmic x axis.
+    pub log_x: bool,
+    /// Logarithmic y axis.
+    pub log_y: bool,
+    /// The y range, instead of the data's.
+    pub y_range: Option<(f64, f64)>,
+}
+
+/// [`line_figure`] with the axes laid as `axes` says.
+pub fn line_figure_axes(
+    base: &Path,
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+    series: &[Series],
+    axes: Axes,
+) -> Result<()> {
     register_font();
     let png = base.with_extension("png");
     let svg = base.with_extension("svg");
     {
         let root = BitMapBackend::new(&png, (800, 500)).into_drawing_area();
-        draw(root, title, xlabel, ylabel, series, log_y)?;
+        draw(root, title, xlabel, ylabel, series, axes)?;
     }
     {
         let root = SVGBackend::new(&svg, (800, 500)).into_drawing_area();
-        draw(root, title, xlabel, ylabel, series, log_y)?;
+        draw(root, title, xlabel, ylabel, series, axes)?;
     }
     Ok(())
 }
@@ -87,11 +175,12 @@ fn draw<DB: DrawingBackend>(
     xlabel: &str,
     ylabel: &str,
     series: &[Series],
-    log_y: bool,
+    axes: Axes,
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
+    let (log_x, log_y) = (axes.log_x, axes.log_y);
     let err = |e: &dyn std::fmt::Display| anyhow!("drawing {title}: {e}");
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let pts = series.iter().flat_map(|s| s.points.iter());
@@ -102,7 +191,7 @@ where
         f64::NEG_INFINITY,
     );
     for &(x, y) in pts {
-        if !(x.is_finite() && y.is_finite()) || (log_y && y <= 0.0) {
+        if !(x.is_finite() && y.is_finite()) || (log_y && y <= 0.0) || (log_x && x <= 0.0) {
             continue;
         }
         x0 = x0.min(x);
@@ -116,6 +205,25 @@ where
     if y0.partial_cmp(&y1) != Some(std::cmp::Ordering::Less) {
         y1 = y0 + 1.0;
     }
+    if let Some((a, b)) = axes.y_range.filter(|r| r.0 < r.1) {
+        (y0, y1) = (a, b);
+    }
+    // The legend goes to the corner where it hides the fewest points (as fractions
+    // of the axes, in log space on a log axis).
+    let frac = |v: f64, lo: f64, hi: f64, log: bool| {
+        if log {
+            (v.ln() - lo.ln()) / (hi.ln() - lo.ln())
+        } else {
+            (v - lo) / (hi - lo)
+        }
+    };
+    let placed: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .map(|&(x, y)| (frac(x, x0, x1, log_x), frac(y, y0, y1, log_y)))
+        .collect();
+    let corner = legend_corner(&placed, series.len());
     let mut builder = ChartBuilder::on(&root);
     builder
         .caption(title, ("sans-serif", 22))
@@ -129,6 +237,7 @@ where
                 .configure_mesh()
                 .x_desc(xlabel)
                 .y_desc(ylabel)
+                .x_label_formatter(&|v: &f64| significant(*v))
                 .y_label_formatter(&|v: &f64| significant(*v))
                 .label_style(("sans-serif", 15))
                 .draw()
@@ -144,9 +253,18 @@ where
                     .points
                     .iter()
                     .copied()
-                    .filter(|&(x, y)| x.is_finite() && y.is_finite() && (!log_y || y > 0.0))
+                    .filter(|&(x, y)| {
+                        x.is_finite() && y.is_finite() && (!log_y || y > 0.0) && (!log_x || x > 0.0)
+                    })
                     .collect();
-                if s.dashed {
+                if data.len() <= MARKED_POINTS {
+                    chart
+                        .draw_series(data.iter().map(|&p| Circle::new(p, 4, c.filled())))
+                        .map_err(|e| err(&e))?;
+                }
+                // Past the palette, the same colours come back dashed.
+                let dashed = s.dashed || s.colour >= PALETTE.len();
+                if dashed {
                     chart
                         .draw_series(DashedLineSeries::new(data, 8, 5, style))
                         .map_err(|e| err(&e))?
@@ -165,20 +283,36 @@ where
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
                 .label_font(("sans-serif", 15))
-                .position(SeriesLabelPosition::UpperRight)
+                .position(corner.clone())
                 .draw()
                 .map_err(|e| err(&e))?;
         }};
     }
-    if log_y {
-        body!(builder
-            .build_cartesian_2d(x0..x1, (y0 * 0.9..y1 * 1.1).log_scale())
-            .map_err(|e| err(&e))?);
-    } else {
-        let pad = 0.05 * (y1 - y0);
-        body!(builder
+    let (ly0, ly1) = (y0 / 1.25, y1 * 1.25);
+    let (lx0, lx1) = (x0 / 1.25, x1 * 1.25);
+    let pad = 0.05 * (y1 - y0);
+    match (log_x, log_y) {
+        (false, false) => body!(builder
             .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
-            .map_err(|e| err(&e))?);
+            .map_err(|e| err(&e))?),
+        (false, true) => body!(builder
+            .build_cartesian_2d(
+                x0..x1,
+                (ly0..ly1).log_scale().with_key_points(log_ticks(ly0, ly1))
+            )
+            .map_err(|e| err(&e))?),
+        (true, false) => body!(builder
+            .build_cartesian_2d(
+                (lx0..lx1).log_scale().with_key_points(log_ticks(lx0, lx1)),
+                (y0 - pad)..(y1 + pad)
+            )
+            .map_err(|e| err(&e))?),
+        (true, true) => body!(builder
+            .build_cartesian_2d(
+                (lx0..lx1).log_scale().with_key_points(log_ticks(lx0, lx1)),
+                (ly0..ly1).log_scale().with_key_points(log_ticks(ly0, ly1))
+            )
+            .map_err(|e| err(&e))?),
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())

@@ -318,14 +318,55 @@ fn run_standing(
     })
 }
 
+/// The resolutions of `nwt report standing-wave`: Fig. 2's H/dx (A/dx = 0.5, 1, 4)
+/// and Fig. 3's (A = H/30), the paper's 120 and 60-480.
+#[derive(Debug, Clone)]
+pub struct StandingPlan {
+    /// H/dx of Fig. 2's three runs.
+    pub fig2: u32,
+    /// H/dx of Fig. 3's runs, increasing.
+    pub fig3: Vec<u32>,
+    /// Simulated time in wave periods.
+    pub periods: Real,
+    /// The options that made it, as the README quotes them (`--max-resolution 240 --periods 10`, `--quick`).
+    pub options: String,
+}
+
+impl StandingPlan {
+    /// The runs, (label, folder under runs/, case); Fig. 3's run at Fig. 2's H/dx is
+    /// left out: the report takes Fig. 2's A/dx = 4 run for it.
+    pub fn runs(&self) -> Result<Vec<(String, String, Case)>> {
+        let mut v = Vec::new();
+        for &a in &[0.5, 1.0, 4.0] {
+            v.push((
+                format!("H/dx={}, A/dx={a}", self.fig2),
+                format!("fig2_A{a}"),
+                standing_wave_case(self.fig2, a, self.periods, &[])?,
+            ));
+        }
+        for &r in &self.fig3 {
+            let a = r as Real / 30.0; // A = H/30
+            if r == self.fig2 {
+                continue;
+            }
+            v.push((
+                format!("H/dx={r}, A/dx={a}"),
+                format!("fig3_H{r}"),
+                standing_wave_case(r, a, self.periods, &[])?,
+            ));
+        }
+        Ok(v)
+    }
+}
+
 /// `nwt report standing-wave`: the paper's Figs. 2 and 3 redone.
 pub fn standing_wave(
     out: &Path,
     pool: &rayon::ThreadPool,
     threads: usize,
-    max_resolution: u32,
-    periods: Real,
+    plan: &StandingPlan,
 ) -> Result<()> {
+    let periods = plan.periods;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let runs_dir = out.join("runs");
     let g: Real = 9.81;
@@ -334,8 +375,8 @@ pub fn standing_wave(
     let started = Instant::now();
     let mut fig2 = Vec::new();
     for &a in &[0.5, 1.0, 4.0] {
-        let case = standing_wave_case(120, a, periods, &[])?;
-        let label = format!("H/dx=120, A/dx={a}");
+        let case = standing_wave_case(plan.fig2, a, periods, &[])?;
+        let label = format!("H/dx={}, A/dx={a}", plan.fig2);
         fig2.push(run_standing(
             &case,
             &label,
@@ -346,12 +387,9 @@ pub fn standing_wave(
         )?);
     }
     let mut fig3 = Vec::new();
-    for &r in &[60u32, 120, 240, 480] {
-        if r > max_resolution {
-            continue;
-        }
+    for &r in &plan.fig3 {
         let a = r as Real / 30.0; // A = H/30
-        if r == 120 {
+        if r == plan.fig2 {
             // The same run as Fig. 2's A/dx = 4: reuse it.
             if let Some(run) = fig2.iter().find(|x| (x.a_over_dx - 4.0).abs() < 1e-12) {
                 fig3.push(run.clone());
@@ -420,7 +458,10 @@ pub fn standing_wave(
     figure(
         &fig2,
         "fig2_kinetic_energy_amplitude",
-        "Standing wave, H/dx = 120, alpha = 0.05 (paper Fig. 2)",
+        &format!(
+            "Standing wave, H/dx = {}, alpha = 0.05 (paper Fig. 2)",
+            plan.fig2
+        ),
     )?;
     figure(
         &fig3,
@@ -457,7 +498,8 @@ pub fn standing_wave(
     );
     let _ = writeln!(
         md,
-        "Made by `nwt report standing-wave --max-resolution {max_resolution} --periods {periods}` on {threads} threads (this call: {:.0} s; completed runs found in `runs/` are reused, and each run's own wall time is in the table).",
+        "Made by `nwt report standing-wave {}` on {threads} threads (this call: {:.0} s; completed runs found in `runs/` are reused, and each run's own wall time is in the table).",
+        plan.options,
         started.elapsed().as_secs_f64()
     );
     let _ = writeln!(md, "Square tank L = H = lambda = 1 m, alpha = 0.05, c0 = 10 sqrt(gH), h/dx = 4/3, delta = 0.1, eps_X = 0.25, CFL 3.5, RK4.");
@@ -496,16 +538,17 @@ pub fn standing_wave(
             );
         }
     }
-    let left_out: Vec<String> = [240u32, 480]
+    let left_out: Vec<String> = [60u32, 120, 240, 480]
         .iter()
-        .filter(|&&r| r > max_resolution)
+        .filter(|r| !plan.fig3.contains(r))
         .map(|r| r.to_string())
         .collect();
     if !left_out.is_empty() {
         let _ = writeln!(
             md,
-            "\nH/dx = {} of the paper's Fig. 3 were left out of this run (`--max-resolution {max_resolution}`): each doubling of H/dx costs 8 times the wall time (4 times the particles, twice the steps).",
-            left_out.join(" and ")
+            "\nH/dx = {} of the paper's Fig. 3 were left out of this run (`{}`): each doubling of H/dx costs 8 times the wall time (4 times the particles, twice the steps).",
+            left_out.join(" and "),
+            plan.options
         );
     }
     let _ = writeln!(md, "\nThe paper's finding: eq. (9) is followed for A/dx > 2; A/dx = 0.5 and 1 damp faster (Fig. 2).\n");
@@ -517,6 +560,57 @@ pub fn standing_wave(
 }
 
 /// One solid series per CSV column (after the first, the abscissa) whose name passes `keep`.
+/// An energy column of energy.csv (m^4/s^2): kinetic, potential, total, the wave
+/// maker's work and what derives from them, with or without a unit suffix.
+fn is_energy_column(name: &str) -> bool {
+    let base = name.split('[').next().unwrap_or(name).trim();
+    ["kinetic", "potential", "total", "work"]
+        .iter()
+        .any(|k| base == *k || base.starts_with(&format!("{k}_")))
+        || base.contains("energy")
+}
+
+/// A mass column of energy.csv (kg/m): the mass, the coupled run's inflow and changes.
+fn is_mass_column(name: &str) -> bool {
+    let base = name.split('[').next().unwrap_or(name).trim();
+    base == "mass" || base.starts_with("mass_") || base == "area_change"
+}
+
+/// The y range of a free-surface snapshot (sorted by x) without those of the two
+/// points at each end that jump off the curve (the SPH's probe next to a wall reads
+/// low: the kernel's fill fraction there), so that they do not set the axis; None
+/// when no end point jumps (the data's own range then).
+fn surface_range(eta: &[Real]) -> Option<(Real, Real)> {
+    let n = eta.len();
+    let inner = eta.get(2..n.checked_sub(2)?)?;
+    let step = inner
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(0.0, Real::max);
+    // An end point is off the curve when it is further from the nearest inner point
+    // than four of the largest inner steps.
+    let off = |i: usize, near: usize| (eta[i] - eta[near]).abs() > 4.0 * step.max(1e-12);
+    let ends = [(0, 2), (1, 2), (n - 2, n - 3), (n - 1, n - 3)];
+    if !ends.iter().any(|&(i, j)| off(i, j)) {
+        return None;
+    }
+    let kept = inner.iter().chain(
+        ends.iter()
+            .filter(|&&(i, j)| !off(i, j))
+            .map(|&(i, _)| &eta[i]),
+    );
+    let (lo, hi) = kept
+        .filter(|v| v.is_finite())
+        .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    if !(lo < hi) {
+        return None;
+    }
+    let pad = 0.1 * (hi - lo);
+    Some((lo - pad, hi + pad))
+}
+
 fn columns_against_first(
     names: &[String],
     cols: &[Vec<Real>],
@@ -589,7 +683,21 @@ pub fn plot_run(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
         written.push(base.with_extension("png"));
     }
     let (names, cols) = read_csv(&dir.join("energy.csv"))?;
-    let series = columns_against_first(&names, &cols, |name| name != "mass");
+    let series = columns_against_first(&names, &cols, is_energy_column);
+    let masses = columns_against_first(&names, &cols, is_mass_column);
+    if !masses.is_empty() {
+        // Mass (kg/m) has its own axis: on the energy's it would flatten the energies.
+        let base = plots.join("mass");
+        line_figure(
+            &base,
+            &format!("{title}: mass per unit width"),
+            "t (s)",
+            "mass (kg/m)",
+            &masses,
+            false,
+        )?;
+        written.push(base.with_extension("png"));
+    }
     let base = plots.join("energy");
     line_figure(
         &base,
@@ -602,20 +710,27 @@ pub fn plot_run(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
     written.push(base.with_extension("png"));
     if let Some((t, p)) = snapshots(dir).last() {
         let (_, c) = read_csv(p)?;
+        let y_range = surface_range(&c[1]);
         let series = vec![Series {
-            label: format!("t = {t} s"),
+            label: match y_range {
+                Some(_) => format!("t = {t} s (points next to a wall off the axis)"),
+                None => format!("t = {t} s"),
+            },
             points: c[0].iter().zip(&c[1]).map(|(&x, &e)| (x, e)).collect(),
             colour: 0,
             dashed: false,
         }];
         let base = plots.join("surface");
-        line_figure(
+        crate::plot::line_figure_axes(
             &base,
             &format!("{title}: free surface"),
             "x (m)",
             "eta (m)",
             &series,
-            false,
+            crate::plot::Axes {
+                y_range,
+                ..Default::default()
+            },
         )?;
         written.push(base.with_extension("png"));
     }

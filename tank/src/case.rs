@@ -733,8 +733,12 @@ fn key_at(text: &str, offset: usize) -> Option<String> {
         return None;
     }
     let table = text[..start].lines().rev().map(str::trim).find_map(|l| {
-        l.strip_prefix('[')
-            .map(|h| h.trim_start_matches('[').trim_end_matches(']').trim().to_owned())
+        l.strip_prefix('[').map(|h| {
+            h.trim_start_matches('[')
+                .trim_end_matches(']')
+                .trim()
+                .to_owned()
+        })
     });
     Some(match table {
         Some(t) if !t.is_empty() => format!("{t}.{key}"),
@@ -762,7 +766,9 @@ fn edit_distance(a: &str, b: &str) -> usize {
         let mut diag = row[0];
         row[0] = i + 1;
         for (j, &cb) in b.iter().enumerate() {
-            let next = (diag + usize::from(ca != cb)).min(row[j] + 1).min(row[j + 1] + 1);
+            let next = (diag + usize::from(ca != cb))
+                .min(row[j] + 1)
+                .min(row[j + 1] + 1);
             diag = row[j + 1];
             row[j + 1] = next;
         }
@@ -780,10 +786,16 @@ fn whole_resolutions(length: Real, depth: Real, r: Real) -> String {
     let below = (1..=200)
         .map(|k| r.floor() - k as Real + 1.0)
         .find(|&c| c >= 4.0 && c < r && ok(c));
-    let above = (1..=200).map(|k| r.ceil() + k as Real - 1.0).find(|&c| c > r && ok(c));
+    let above = (1..=200)
+        .map(|k| r.ceil() + k as Real - 1.0)
+        .find(|&c| c > r && ok(c));
     let step = |c: Real| format!("sph.resolution = {}", crate::math::show(c));
     match (below, above) {
-        (Some(b), Some(a)) => format!("the nearest whole H/dx that fit are {} and {}", step(b), step(a)),
+        (Some(b), Some(a)) => format!(
+            "the nearest whole H/dx that fit are {} and {}",
+            step(b),
+            step(a)
+        ),
         (Some(b), None) => format!("the nearest whole H/dx that fits is {}", step(b)),
         (None, Some(a)) => format!("the nearest whole H/dx that fits is {}", step(a)),
         (None, None) => format!(

@@ -1,0 +1,330 @@
+//! What a new user meets first, from the user's side: `nwt check` refuses what `nwt
+//! run` refuses (exit 2, nothing written), the messages of bad input read exactly as
+//! below, a shortened run keeps its last snapshot, `nwt show` prints a bundled case,
+//! every report has a quick version whose runs and cost are listed before it starts.
+//! Each test runs the binary in seconds.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn nwt() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_nwt"));
+    // Estimates at the reference machine's costs, whatever this machine measured.
+    c.env(
+        "NWT_CALIBRATION",
+        std::env::temp_dir().join("nwt-newcomer-no-calibration.json"),
+    );
+    c
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("nwt-newcomer-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn run(args: &[&str]) -> Output {
+    nwt().args(args).output().expect("runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Exit status 2 and exactly `line` on stderr.
+fn refused_with(args: &[&str], line: &str) {
+    let o = run(args);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    assert_eq!(stderr(&o), format!("{line}\n"), "{args:?}");
+}
+
+const EMERGING_BEACH: &str = "synolakis_03: --solver bem: case: tank.bottom rises to z = 1.5037783375314862 m: the BEM needs water at least 0.05 tank.depth deep over the whole tank (no shoreline); a beach that emerges is for the SPH";
+
+/// The BEM cannot run a beach that rises out of the water: `check` says so as `run`
+/// does, both exit 2, and the run writes nothing (no run.json), so that a retry into
+/// the same folder is not refused for a previous run.
+#[test]
+fn check_refuses_what_run_refuses_and_run_writes_nothing() {
+    let o = run(&["check", "beach/synolakis_03", "--solver", "bem"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stdout(&o).ends_with(&format!("refused: {EMERGING_BEACH}\n")),
+        "{}",
+        stdout(&o)
+    );
+    let out = scratch("bem-beach");
+    let o = nwt()
+        .args(["run", "synolakis_03", "--solver", "bem", "--out"])
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(stderr(&o), format!("error: {EMERGING_BEACH}\n"));
+    assert!(!out.exists(), "nothing written");
+}
+
+/// The coupled check counts the SPH particles as the coupled run makes them: the
+/// domain [x_c, L] and its buffer (710 at H/dx = 10), not the whole tank (1600).
+#[test]
+fn coupled_check_gives_the_runs_particle_count() {
+    let o = run(&[
+        "check",
+        "packet",
+        "--solver",
+        "coupled",
+        "--resolution",
+        "10",
+    ]);
+    let text = stdout(&o);
+    assert!(text.contains("particles = 710,"), "{text}");
+    assert!(
+        text.contains("\nSPH particles             710 (fluid)\n"),
+        "{text}"
+    );
+    let out = scratch("coupled");
+    let o = nwt()
+        .args([
+            "run",
+            "packet",
+            "--solver",
+            "coupled",
+            "--resolution",
+            "10",
+            "--t-end",
+            "0.05",
+            "--threads",
+            "2",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    assert_eq!(summary["particles"], 710);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// A solitary wave is all crest: its height is its amplitude, eps = A/H.
+#[test]
+fn solitary_wave_nonlinearity_is_a_over_h() {
+    let o = run(&["check", "synolakis_03"]);
+    assert!(
+        stdout(&o).contains(
+            "\namplitude A               0.3 m (a solitary wave: height H_w = A, eps = A/H = 0.3)\n"
+        ),
+        "{}",
+        stdout(&o)
+    );
+    let o = run(&["check", "standing_wave"]);
+    assert!(stdout(&o).contains("0.03333 m (eps = 2A/H = 0.06667)"));
+}
+
+/// Negative numbers reach the option's own check, which says what is wrong.
+#[test]
+fn negative_numbers_are_named_not_taken_for_flags() {
+    let tail = "\n\nFor more information, try '--help'.";
+    for (args, line) in [
+        (
+            vec!["run", "standing_wave", "--resolution", "-10", "--out", "x"],
+            "error: invalid value '-10' for '--resolution <RESOLUTION>': must be a positive number",
+        ),
+        (
+            vec!["run", "standing_wave", "--t-end", "-1", "--out", "x"],
+            "error: invalid value '-1' for '--t-end <T_END>': must be a positive number",
+        ),
+        (
+            vec!["check", "standing_wave", "--t-end", "0"],
+            "error: invalid value '0' for '--t-end <T_END>': must be a positive number",
+        ),
+        (
+            vec!["run", "standing_wave", "--threads", "-2", "--out", "x"],
+            "error: invalid value '-2' for '--threads <THREADS>': must be a whole number of at least 1",
+        ),
+        (
+            vec!["run", "standing_wave", "--vtk-every", "abc", "--out", "x"],
+            "error: invalid value 'abc' for '--vtk-every <T>': not a number",
+        ),
+    ] {
+        refused_with(&args, &format!("{line}{tail}"));
+        assert!(!Path::new("x").exists());
+    }
+}
+
+/// A mistyped case name points to the nearest bundled case and to `nwt list`; a bare
+/// name of a case in a subfolder is found.
+#[test]
+fn mistyped_case_names_get_a_suggestion() {
+    refused_with(
+        &["check", "standing_wav"],
+        "error: standing_wav: no such file, and no bundled case of that name; did you mean standing_wave? `nwt list` shows the bundled cases",
+    );
+    refused_with(
+        &["run", "synolakis_3", "--out", "x"],
+        "error: synolakis_3: no such file, and no bundled case of that name; did you mean beach/synolakis_03? `nwt list` shows the bundled cases",
+    );
+    refused_with(
+        &["show", "nothing_like_it"],
+        "error: nothing_like_it: no such file, and no bundled case of that name; `nwt list` shows the bundled cases",
+    );
+    let o = run(&["check", "synolakis_03"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+/// Errors name the key and where it came from: the `--set` that brought it, or the
+/// file's line with the dotted key.
+#[test]
+fn errors_name_the_key_and_its_source() {
+    refused_with(
+        &["check", "standing_wave", "--set", "tank.lenght=2"],
+        "error: --set tank.lenght=2: unknown field `lenght`, expected one of `depth`, `length`, `gravity`, `density`, `freeboard`, `bottom`; did you mean tank.length?",
+    );
+    refused_with(
+        &["check", "standing_wave", "--set", "tank.depth=\"one\""],
+        "error: --set tank.depth=\"one\": tank.depth: invalid type: string \"one\", expected a number",
+    );
+    let dir = scratch("bad-file");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let file = dir.join("bad.toml");
+    std::fs::write(
+        &file,
+        "[tank]\ndepth = \"one\"\nlength = 2.0\n\n[output]\nt_end = 1.0\ninterval = 0.1\n",
+    )
+    .expect("write");
+    refused_with(
+        &["check", file.to_str().expect("utf-8")],
+        &format!(
+            "error: {}:2:9: tank.depth: invalid type: string \"one\", expected a number",
+            file.display()
+        ),
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Shortening a run: the snapshot beyond a new t_end says what to set; the
+/// resolutions that fit the tank are named; an interval beyond t_end is refused;
+/// `--t-end` keeps a snapshot at its end; `check --t-end` is there.
+#[test]
+fn shortening_a_run_says_what_to_set() {
+    refused_with(
+        &["check", "standing_wave", "--set", "output.t_end=5"],
+        "error: bundled case standing_wave.toml: output.snapshots[2] = 8: a snapshot time must lie in [0, output.t_end = 5 s]; set output.snapshots as well (e.g. --set output.snapshots=[5]), or shorten the run with --t-end, which drops the later snapshots and writes one at its end",
+    );
+    refused_with(
+        &["check", "standing_wave", "--set", "output.interval=9"],
+        "error: bundled case standing_wave.toml: output.interval = 9: the output interval is longer than output.t_end = 8 s: probes.csv and energy.csv would hold a single row",
+    );
+    refused_with(
+        &["check", "dw_01", "--resolution", "33"],
+        "error: bundled case regular/dw_01.toml: sph.resolution = 33: the tank length 23.9 m is not a whole number of particle spacings dx = 0.030303030303030304 m; the nearest whole H/dx that fit are sph.resolution = 30 and sph.resolution = 40",
+    );
+    let o = run(&["check", "standing_wave", "--t-end", "1"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("\n  t_end = 1 s (t sqrt(g/H) = 3.13), output every 0.005 s\n"));
+    let out = scratch("short");
+    let o = nwt()
+        .args([
+            "run",
+            "standing_wave",
+            "--resolution",
+            "20",
+            "--t-end",
+            "0.1",
+            "--threads",
+            "2",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.join("surface").join("0.1000.csv").is_file());
+    let o = nwt().arg("plot").arg(&out).output().expect("runs");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(out.join("plots").join("surface.png").is_file());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// `nwt plot` on a folder that holds no run is bad input as everywhere else.
+#[test]
+fn plot_of_a_missing_folder_is_bad_input() {
+    refused_with(
+        &["plot", "no-such-run"],
+        "error: no-such-run: not a run's output directory (no summary.json or probes.csv there); give the --out of a `nwt run`",
+    );
+}
+
+/// `nwt show` prints the bundled case's text as it is stored.
+#[test]
+fn show_prints_a_bundled_case() {
+    let o = run(&["show", "standing_wave"]);
+    assert!(o.status.success());
+    let file = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/standing_wave.toml"),
+    )
+    .expect("case");
+    assert_eq!(stdout(&o), file);
+}
+
+/// Every report has a quick version, listed by `--dry-run` with its cost: a few runs
+/// estimated (at the reference machine's costs) under two minutes in all.
+#[test]
+fn every_report_has_a_quick_version_with_its_cost() {
+    for (which, runs) in [
+        ("standing-wave", 4),
+        ("packet", 3),
+        ("beach", 2),
+        ("stability", 9),
+        ("table", 2),
+    ] {
+        let o = run(&["report", which, "--quick", "--dry-run", "--threads", "2"]);
+        assert!(o.status.success(), "{which}: {}", stderr(&o));
+        let text = stdout(&o);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), runs + 1, "{which}: {text}");
+        let last = lines[runs];
+        let prefix = format!("report {which}: {runs} runs, estimated ");
+        assert!(last.starts_with(&prefix), "{last}");
+        assert!(
+            last.ends_with(
+                " s in all with 2 threads (runs already in --out are reused; --dry-run lists them)"
+            ),
+            "{last}"
+        );
+        let secs: f64 = last[prefix.len()..]
+            .split(' ')
+            .next()
+            .and_then(|s| s.parse().ok())
+            .expect("seconds");
+        assert!(secs > 0.0 && secs < 120.0, "{which}: {secs} s");
+    }
+    // The size options are bounded by --max-resolution, Fig. 2 too.
+    let o = run(&[
+        "report",
+        "standing-wave",
+        "--max-resolution",
+        "20",
+        "--periods",
+        "2",
+        "--dry-run",
+        "--threads",
+        "2",
+    ]);
+    let text = stdout(&o);
+    assert!(
+        text.lines()
+            .take(3)
+            .all(|l| l.starts_with("H/dx=20, A/dx=")),
+        "{text}"
+    );
+    assert!(!text.contains("H/dx=120"), "{text}");
+    // --quick sets its own sizes: with one of them it is refused.
+    let o = run(&["report", "packet", "--quick", "--max-resolution", "50"]);
+    assert_eq!(o.status.code(), Some(2));
+}
