@@ -415,3 +415,54 @@ pub fn scatter_figure(
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A log axis has labelled ticks below 1, within a decade, and not crowded over
+    /// many decades.
+    #[test]
+    fn log_ticks_label_every_axis() {
+        assert_eq!(log_ticks(0.01, 0.5), vec![0.01, 0.02, 0.05, 0.1, 0.2, 0.5]);
+        assert_eq!(log_ticks(3.0, 30.0), vec![5.0, 10.0, 20.0]);
+        assert_eq!(
+            log_ticks(1e-3, 1e3),
+            vec![1e-3, 1e-2, 0.1, 1.0, 10.0, 100.0, 1000.0]
+        );
+        // Within a factor 1.4: the ends.
+        let ends = log_ticks(6.0, 8.4);
+        assert!(ends.len() == 2 && (ends[0] - 6.0).abs() < 1e-12 && (ends[1] - 8.4).abs() < 1e-12);
+        assert!(log_ticks(-1.0, 2.0).is_empty());
+    }
+
+    /// Nine probes get nine colours; past the palette the colours come back dashed.
+    #[test]
+    fn nine_series_have_distinct_colours() {
+        let c: Vec<RGBColor> = (0..9).map(|i| PALETTE[i % PALETTE.len()]).collect();
+        for i in 0..9 {
+            for j in 0..i {
+                assert_ne!(c[i], c[j], "series {i} and {j}");
+            }
+        }
+    }
+
+    /// The legend goes where the data are not.
+    #[test]
+    fn legend_avoids_the_data() {
+        // Data along the top: the legend goes below.
+        let top: Vec<(f64, f64)> = (0..50).map(|i| (i as f64 / 49.0, 0.95)).collect();
+        assert!(matches!(
+            legend_corner(&top, 3),
+            SeriesLabelPosition::LowerRight
+        ));
+        // Data falling from upper left to lower right: upper right is empty.
+        let fall: Vec<(f64, f64)> = (0..50)
+            .map(|i| (i as f64 / 49.0, 1.0 - i as f64 / 49.0))
+            .collect();
+        assert!(matches!(
+            legend_corner(&fall, 2),
+            SeriesLabelPosition::UpperRight
+        ));
+    }
+}

@@ -604,7 +604,7 @@ fn surface_range(eta: &[Real]) -> Option<(Real, Real)> {
         .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), &v| {
             (a.min(v), b.max(v))
         });
-    if !(lo < hi) {
+    if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
         return None;
     }
     let pad = 0.1 * (hi - lo);
@@ -932,7 +932,39 @@ pub fn bench(particles: usize, steps: u64, pool: &rayon::ThreadPool, threads: us
 
 #[cfg(test)]
 mod tests {
-    use super::csv_text;
+
+    /// energy.csv's energies go on the energy axis, its masses (kg/m) and the wall's
+    /// position (m) do not.
+    #[test]
+    fn energy_figure_takes_only_energies() {
+        for e in ["kinetic", "potential", "total", "work", "energy_minus_work"] {
+            assert!(is_energy_column(e), "{e}");
+        }
+        for m in ["mass", "mass_in", "mass_change", "area_change", "wall_x"] {
+            assert!(!is_energy_column(m), "{m}");
+        }
+        for m in ["mass", "mass_in", "mass_change", "area_change"] {
+            assert!(is_mass_column(m), "{m}");
+        }
+    }
+
+    /// The surface's axis leaves out end points that jump off the curve (an SPH
+    /// probe next to a wall), and keeps a smooth curve's ends (a standing wave's
+    /// extremes are at the walls).
+    #[test]
+    fn surface_axis_leaves_out_dips_at_the_walls() {
+        let smooth: Vec<Real> = (0..41)
+            .map(|i| 0.03 * (PI * i as Real / 40.0).cos())
+            .collect();
+        assert_eq!(surface_range(&smooth), None);
+        let mut dipped: Vec<Real> = (0..41).map(|i| 1e-4 * (i as Real / 40.0)).collect();
+        dipped[0] = -3.4e-3;
+        dipped[40] = -3.4e-3;
+        let (lo, hi) = surface_range(&dipped).expect("clipped");
+        assert!(lo > -1e-4 && hi < 2e-4, "{lo} {hi}");
+    }
+
+    use super::*;
 
     /// RFC 4180: a field with a comma or a quote is quoted, quotes doubled; the csv
     /// crate's reader gives the text back unchanged.

@@ -328,3 +328,51 @@ fn every_report_has_a_quick_version_with_its_cost() {
     let o = run(&["report", "packet", "--quick", "--max-resolution", "50"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// The README's "first ten minutes", each command as written, in an empty folder
+/// (`nwt` is the binary; `> FILE` keeps stdout in FILE): each succeeds.
+#[test]
+fn readme_first_ten_minutes_runs_as_written() {
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+        .expect("README");
+    let tour = readme
+        .split("## Your first ten minutes")
+        .nth(1)
+        .and_then(|t| t.split("```sh\n").nth(1))
+        .and_then(|t| t.split("```").next())
+        .expect("the tour's sh block");
+    let dir = scratch("tour");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let mut n = 0;
+    for line in tour.lines() {
+        let cmd = line.split(" #").next().unwrap_or(line).trim();
+        if cmd.is_empty() {
+            continue;
+        }
+        let (cmd, into) = match cmd.split_once(" > ") {
+            Some((c, f)) => (c, Some(f.trim())),
+            None => (cmd, None),
+        };
+        let words: Vec<&str> = cmd.split_whitespace().collect();
+        assert_eq!(words[0], "nwt", "{line}");
+        let o = nwt()
+            .args(&words[1..])
+            .args(if words[1] == "run" || words[1] == "report" {
+                &["--threads", "2"][..]
+            } else {
+                &[][..]
+            })
+            .current_dir(&dir)
+            .output()
+            .expect("runs");
+        assert!(o.status.success(), "{line}: {}", stderr(&o));
+        if let Some(f) = into {
+            std::fs::write(dir.join(f), &o.stdout).expect("write");
+        }
+        n += 1;
+    }
+    assert!(n >= 7, "{n} commands");
+    assert!(dir.join("runs/first/plots/energy.png").is_file());
+    assert!(dir.join("runs/mine/summary.json").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}
