@@ -18,6 +18,7 @@ mod cli;
 mod compare;
 mod packet_report;
 mod paper_report;
+mod plan;
 mod plot;
 mod report;
 mod resume;
