@@ -1,6 +1,6 @@
 #!/bin/sh
-# The runs of reports/sph-domain: DW_01 and DW_07, the SPH trimmed (the default
-# domain) and whole (sph.domain_end = "off") at H/dx = 20 and 30, the BEM at the
+# The runs of reports/sph-domain: DW_01 and DW_07, the SPH trimmed (sph.domain_end =
+# "auto") and whole (sph.domain_end = "off") at H/dx = 20 and 30, the BEM at the
 # case's own resolution; one thread each, two at a time. A run whose summary.json
 # exists is kept.
 # Usage: reports/sph-domain/run.sh NWT_BINARY RUNS_DIR
@@ -25,6 +25,6 @@ mkdir -p "$RUNS"
     [ -f "$out/summary.json" ] || nice -n 10 "$NWT" run "$c" --solver sph --resolution "$r" --threads 1 --set sph.domain_end=off --out "$out" --force > "$out.log" 2>&1
   else
     out="$RUNS/${c}_sph_${r}_trim"
-    [ -f "$out/summary.json" ] || nice -n 10 "$NWT" run "$c" --solver sph --resolution "$r" --threads 1 --out "$out" --force > "$out.log" 2>&1
+    [ -f "$out/summary.json" ] || nice -n 10 "$NWT" run "$c" --solver sph --resolution "$r" --threads 1 --set sph.domain_end=auto --out "$out" --force > "$out.log" 2>&1
   fi
 ' sh

@@ -28,6 +28,11 @@ pub enum DomainEnd {
 /// The keyword of `sph.domain_end` for the whole tank.
 pub const WHOLE_TANK: &str = "off";
 
+/// The keyword of `sph.domain_end` for the front's rule of [`sph_domain`]. It is not
+/// the default until trimmed and whole runs are shown to agree to a tenth of the SPH's
+/// own error at a resolution that resolves the wave (reports/sph-domain).
+pub const FRONT_RULE: &str = "auto";
+
 /// The damping zone in front of a trimmed end when the case sets no
 /// `sph.damping_length`: one wavelength of the characteristic wave, at strength 2
 /// (nu_max = 2 omega). reports/sph-damping measures this zone's reflection
@@ -181,7 +186,27 @@ pub fn sph_domain(case: &Case) -> SphDomain {
         }
     };
     match &sp.domain_end {
-        Some(DomainEnd::Keyword(_)) => return whole("sph.domain_end = \"off\"".into()),
+        Some(DomainEnd::Keyword(k)) if k == WHOLE_TANK => {
+            return whole("sph.domain_end = \"off\"".into())
+        }
+        Some(DomainEnd::Keyword(_)) => {}
+        None => {
+            let mut c = case.clone();
+            if let Some(s) = c.sph.as_mut() {
+                s.domain_end = Some(DomainEnd::Keyword(FRONT_RULE.into()));
+            }
+            let auto = sph_domain(&c);
+            return whole(if auto.is_trimmed() {
+                format!(
+                    "the whole tank by default; sph.domain_end = \"{FRONT_RULE}\" would end it at {} m ({:.1}% of the particles): {}",
+                    short(auto.end),
+                    100.0 * auto.fraction(),
+                    auto.reason
+                )
+            } else {
+                format!("the whole tank by default ({})", auto.reason)
+            });
+        }
         Some(DomainEnd::At(x)) => {
             let end = whole_spacings(*x, dx);
             if end >= l * (1.0 - 1e-12) {
@@ -189,7 +214,6 @@ pub fn sph_domain(case: &Case) -> SphDomain {
             }
             return trimmed(end, DomainOrigin::Key, format!("sph.domain_end = {x} m"));
         }
-        None => {}
     }
     if case.coupling.is_some() {
         return whole("the coupled solver's SPH is already a sub-domain".into());
@@ -277,11 +301,11 @@ pub fn validate(case: &Case, file: &str) -> Result<(), CaseError> {
     };
     let x = match &sp.domain_end {
         None => return Ok(()),
-        Some(DomainEnd::Keyword(k)) if k == WHOLE_TANK => return Ok(()),
+        Some(DomainEnd::Keyword(k)) if k == WHOLE_TANK || k == FRONT_RULE => return Ok(()),
         Some(DomainEnd::Keyword(k)) => {
             return Err(bad(
                 format!("\"{k}\""),
-                format!("give a length (m) or \"{WHOLE_TANK}\" for the whole tank"),
+                format!("give a length (m), \"{WHOLE_TANK}\" for the whole tank or \"{FRONT_RULE}\" for the front's reach at t_end plus a damping zone"),
             ))
         }
         Some(DomainEnd::At(x)) => *x,

@@ -35,7 +35,7 @@ fn group_velocity(wavelength: Real, depth: Real) -> Real {
 /// 60% of the paper's 403,910 particles (the tank's 23.9 H at 130 x 130 per H^2).
 #[test]
 fn dw_01_ends_a_damping_zone_past_the_front() {
-    let case = bundled("regular/dw_01.toml", &[]).expect("DW_01 loads");
+    let case = bundled("regular/dw_01.toml", &["sph.domain_end=\"auto\""]).expect("DW_01 loads");
     let d = sph_domain(&case);
     let (lambda, dx) = (2.0, 1.0 / 130.0);
     let reach = group_velocity(lambda, 1.0) * case.output.t_end;
@@ -66,7 +66,7 @@ fn dw_01_ends_a_damping_zone_past_the_front() {
 /// starts at the probe: the domain is [0, 11] m.
 #[test]
 fn dw_07_keeps_its_furthest_probe_out_of_the_zone() {
-    let case = bundled("regular/dw_07.toml", &[]).expect("DW_07 loads");
+    let case = bundled("regular/dw_07.toml", &["sph.domain_end=\"auto\""]).expect("DW_07 loads");
     let reach = group_velocity(1.0, 1.0) * case.output.t_end;
     assert!((reach - 6.0).abs() < 0.01, "reach {reach}");
     let d = sph_domain(&case);
@@ -79,7 +79,8 @@ fn dw_07_keeps_its_furthest_probe_out_of_the_zone() {
 /// c_g t_end = 12.3 m), and for the standing wave, the SPH keeps the whole tank.
 #[test]
 fn waves_reaching_the_end_wall_keep_the_whole_tank() {
-    let case = bundled("regular/dw_01.toml", &["tank.length=12.0"]).expect("loads");
+    let case = bundled("regular/dw_01.toml", &["tank.length=12.0", "sph.domain_end=\"auto\""])
+        .expect("loads");
     let d = sph_domain(&case);
     assert_eq!(
         (d.origin, d.end, d.damping_length),
@@ -89,6 +90,11 @@ fn waves_reaching_the_end_wall_keep_the_whole_tank() {
     let sw = bundled("standing_wave.toml", &[]).expect("loads");
     let d = sph_domain(&sw);
     assert_eq!((d.origin, d.end), (DomainOrigin::Whole, sw.tank.length));
+    // Without the key the SPH runs the whole tank, and says what "auto" would keep.
+    let c = bundled("regular/dw_01.toml", &[]).expect("loads");
+    let d = sph_domain(&c);
+    assert_eq!((d.origin, d.end), (DomainOrigin::Whole, 23.9));
+    assert!(d.reason.contains("\"auto\" would end it at 14.28 m (59.8%"), "{}", d.reason);
     // "off" and the tank's own length are the whole tank too.
     for v in ["\"off\"", "23.9"] {
         let set = format!("sph.domain_end={v}");
