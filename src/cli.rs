@@ -203,6 +203,32 @@ enum Command {
         /// The run's output directory.
         dir: PathBuf,
     },
+    /// Analyse a run's probes.csv into DIR/analysis: Welch spectra, Hm0, Tp, Tm01, Tm02,
+    /// zero-crossing H1/3, Hmax and wave count, and with --reflection the incident and
+    /// reflected spectra and K_r (two probes: Goda & Suzuki; three or more: Mansard & Funke).
+    Analyse {
+        /// The run's output directory.
+        dir: PathBuf,
+        /// Welch segments (half-overlapping).
+        #[arg(long, default_value_t = 8)]
+        segments: usize,
+        /// Window of each segment.
+        #[arg(long, value_enum, default_value = "hann")]
+        window: WindowChoice,
+        /// Leave out the samples before T seconds (the ramp, the first front).
+        #[arg(long, value_name = "T", default_value_t = 0.0)]
+        t_start: f64,
+        /// Probes to split into incident and reflected waves (two or more, comma separated).
+        #[arg(long, value_delimiter = ',')]
+        reflection: Vec<String>,
+        /// The case as run, for the probes' positions and the depth (default: DIR/run.json).
+        #[arg(long)]
+        case: Option<String>,
+        /// Frequency band F_LO,F_HI (Hz) of the parameters and of K_r (default: all bins;
+        /// K_r over 0.5 to 2 times the first probe's peak frequency).
+        #[arg(long, value_name = "F_LO,F_HI")]
+        band: Option<String>,
+    },
     /// Measure the SPH's cost per particle per RK4 step on a still-water tank.
     Bench {
         /// Approximate number of fluid particles.
@@ -215,6 +241,15 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+}
+
+/// The window of the Welch segments of `nwt analyse`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum WindowChoice {
+    /// sin^2(pi n / L).
+    Hann,
+    /// No window.
+    Rectangular,
 }
 
 /// Which report.
@@ -713,6 +748,68 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::Plot { dir } => {
             let written = crate::report::plot_run(&dir)?;
             for w in written {
+                outln!("{}", w.display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Analyse {
+            dir,
+            segments,
+            window,
+            t_start,
+            reflection,
+            case,
+            band,
+        } => {
+            if segments == 0 {
+                return Ok(bad_input(
+                    "--segments 0: Welch's method needs at least one segment",
+                ));
+            }
+            if reflection.len() == 1 {
+                return Ok(bad_input(format!(
+                    "--reflection {}: the split needs two or more probes",
+                    reflection[0]
+                )));
+            }
+            let band = match band.as_deref().map(|b| {
+                let v: Vec<Option<f64>> = b.split(',').map(|x| x.trim().parse().ok()).collect();
+                (b, v)
+            }) {
+                None => None,
+                Some((_, v)) if matches!(v.as_slice(), &[Some(lo), Some(hi)] if lo >= 0.0 && hi > lo) => {
+                    Some((v[0].unwrap_or(0.0), v[1].unwrap_or(0.0)))
+                }
+                Some((b, _)) => {
+                    return Ok(bad_input(format!(
+                        "--band {b}: must be F_LO,F_HI with 0 <= F_LO < F_HI (Hz)"
+                    )))
+                }
+            };
+            let case = match case {
+                Some(c) => match resolve_case(&c).load(&[]) {
+                    Ok(c) => Some(c),
+                    Err(e) => return Ok(bad_input(e)),
+                },
+                None => tank::checkpoint::RunDescription::read(&dir)
+                    .ok()
+                    .and_then(|d| Case::parse(&d.case_toml, "run.json", &[]).ok()),
+            };
+            let options = crate::analyse::AnalyseOptions {
+                dir,
+                welch: tank::spectral::WelchOptions {
+                    segments,
+                    window: match window {
+                        WindowChoice::Hann => tank::spectral::Window::Hann,
+                        WindowChoice::Rectangular => tank::spectral::Window::Rectangular,
+                    },
+                },
+                t_start,
+                reflection,
+                case,
+                band,
+            };
+            for w in crate::analyse::analyse(&options)? {
                 outln!("{}", w.display());
             }
             Ok(ExitCode::SUCCESS)

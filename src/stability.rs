@@ -237,7 +237,7 @@ fn still_control(
         Some(WavemakerSpec::Flap(f)) => f.stroke = 0.0,
         Some(WavemakerSpec::Packet(p)) => p.focus_amplitude = 0.0,
         // A piston at rest is a wall.
-        Some(WavemakerSpec::Solitary(_)) => still.wavemaker = None,
+        Some(WavemakerSpec::Solitary(_) | WavemakerSpec::Spectrum(_)) => still.wavemaker = None,
         None => {}
     }
     still.output.t_end = reached.t_end;

@@ -34,7 +34,7 @@ fn walk(prefix: &str, v: &serde_json::Value, out: &mut BTreeSet<String>) {
 }
 
 /// Cases that between them set every optional key (each enum variant once).
-const FULL: [&str; 5] = [
+const FULL: [&str; 6] = [
     r#"
 name = "a"
 description = "b"
@@ -137,6 +137,29 @@ bem_coarse_spacing = 0.25
 bem_fine_end = 11.6
 [output]
 t_end = 1.0
+interval = 0.1
+"#,
+    r#"
+[tank]
+depth = 1.0
+length = 30.0
+[wavemaker.spectrum]
+kind = "table"
+paddle = "flap"
+hinge_height = 0.2
+hs = 0.05
+tp = 3.2
+gamma = 3.3
+f_min = 0.15
+f_max = 0.8
+components = 20
+seed = 3
+random_amplitudes = true
+ramp = 5.0
+frequencies = [0.1, 0.3, 1.0]
+densities = [0.0, 0.01, 0.0]
+[output]
+t_end = 100.0
 interval = 0.1
 "#,
 ];

@@ -247,6 +247,8 @@ pub enum WavemakerSpec {
     Packet(crate::packet::PacketSpec),
     /// Goring's piston for one solitary wave, see [`crate::beach::GoringPiston`].
     Solitary(SolitaryPistonSpec),
+    /// An irregular sea of a given spectrum, see [`crate::sea`].
+    Spectrum(crate::sea::SeaSpec),
 }
 
 /// `[wavemaker.solitary]`: a piston making one solitary wave of height H.
@@ -302,6 +304,7 @@ impl WavemakerSpec {
             Self::Flap(f) => PaddleKind::Flap {
                 hinge_height: f.hinge_height,
             },
+            Self::Spectrum(s) => s.paddle_kind(),
         }
     }
     /// Full stroke (m); for a packet, twice the sum of the components' paddle
@@ -311,7 +314,7 @@ impl WavemakerSpec {
         match self {
             Self::Piston(p) => p.stroke,
             Self::Flap(f) => f.stroke,
-            Self::Packet(_) | Self::Solitary(_) => Real::NAN,
+            Self::Packet(_) | Self::Solitary(_) | Self::Spectrum(_) => Real::NAN,
         }
     }
     /// Ramp duration (s).
@@ -321,13 +324,14 @@ impl WavemakerSpec {
             Self::Flap(f) => f.ramp,
             Self::Packet(p) => p.ramp,
             Self::Solitary(_) => 0.0,
+            Self::Spectrum(s) => s.ramp,
         }
     }
     fn wavelength_period(&self) -> (Option<Real>, Option<Real>) {
         match self {
             Self::Piston(p) => (p.wavelength, p.period),
             Self::Flap(f) => (f.wavelength, f.period),
-            Self::Packet(_) | Self::Solitary(_) => (None, None),
+            Self::Packet(_) | Self::Solitary(_) | Self::Spectrum(_) => (None, None),
         }
     }
     /// Angular frequency (rad/s), from the period or from the wavelength by linear
@@ -335,6 +339,9 @@ impl WavemakerSpec {
     pub fn omega(&self, depth: Real, g: Real) -> Real {
         if let Self::Packet(p) = self {
             return crate::packet::Packet::new(p, depth, g).central().omega;
+        }
+        if let Self::Spectrum(s) = self {
+            return 2.0 * PI * s.peak_frequency();
         }
         if let Self::Solitary(s) = self {
             let w = crate::beach::GoringPiston::new(s.height, depth, g).wave;
@@ -925,12 +932,22 @@ impl Case {
             }
         } else if let Some(WavemakerSpec::Packet(p)) = &self.wavemaker {
             self.validate_packet(p, file)?;
+        } else if let Some(WavemakerSpec::Spectrum(s)) = &self.wavemaker {
+            crate::sea::validate(s, h, t.length, t.gravity, self.output.t_end).map_err(
+                |(field, value, reason)| CaseError::Invalid {
+                    file: file.to_owned(),
+                    field: format!("wavemaker.spectrum.{field}"),
+                    value,
+                    reason,
+                },
+            )?;
         } else if let Some(w) = &self.wavemaker {
             let name = match w {
                 WavemakerSpec::Piston(_) => "wavemaker.piston",
                 WavemakerSpec::Flap(_) => "wavemaker.flap",
                 WavemakerSpec::Packet(_) => "wavemaker.packet",
                 WavemakerSpec::Solitary(_) => "wavemaker.solitary",
+                WavemakerSpec::Spectrum(_) => "wavemaker.spectrum",
             };
             let stroke = w.stroke();
             if !stroke.is_finite() || stroke < 0.0 {

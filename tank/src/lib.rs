@@ -15,6 +15,8 @@ pub mod math;
 pub mod metrics;
 pub mod output;
 pub mod packet;
+pub mod sea;
+pub mod spectral;
 pub mod theory;
 pub mod vtk;
 pub mod wavemaker;

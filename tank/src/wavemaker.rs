@@ -5,6 +5,7 @@ use crate::beach::GoringPiston;
 use crate::case::{PaddleKind, WavemakerSpec};
 use crate::math::{Real, Vec2, PI};
 use crate::packet::Packet;
+use crate::sea::Sea;
 use crate::theory;
 
 /// The ramp of eq. (A.3): R(t) = (1 - cos(pi t / tau))/2 for t < tau, 1 after.
@@ -104,6 +105,9 @@ pub struct Wavemaker {
     pub packet: Option<Packet>,
     /// Goring's solitary-wave law that replaces the sinusoid, if `[wavemaker.solitary]`.
     pub solitary: Option<GoringPiston>,
+    /// The irregular sea that replaces the sinusoid, if `[wavemaker.spectrum]`
+    /// (then `stroke` is twice the bound on |X|, `omega` the peak's).
+    pub sea: Option<Sea>,
 }
 
 impl Wavemaker {
@@ -118,7 +122,12 @@ impl Wavemaker {
             WavemakerSpec::Solitary(s) => Some(GoringPiston::new(s.height, depth, g)),
             _ => None,
         };
+        let sea = match spec {
+            WavemakerSpec::Spectrum(s) => Some(Sea::new(s, depth, g)),
+            _ => None,
+        };
         let stroke = match (&packet, &solitary) {
+            _ if sea.is_some() => 2.0 * sea.as_ref().map_or(0.0, Sea::displacement_bound),
             (Some(p), _) => 2.0 * p.displacement_bound(),
             // The piston travels from 0 to S: the stroke either side of x = 0 is 2S.
             (_, Some(s)) => 2.0 * s.stroke(),
@@ -132,6 +141,7 @@ impl Wavemaker {
             depth,
             packet,
             solitary,
+            sea,
         }
     }
 
@@ -145,14 +155,18 @@ impl Wavemaker {
 
     /// Horizontal displacement of the paddle at the still water level and its
     /// first two time derivatives: x_w = R(t) (S/2) sin(omega t), eqs. (A.1)-(A.3);
-    /// for a packet, x_w = R(t) X(t) with X the sum of the components.
+    /// for a packet or a sea, x_w = R(t) X(t) with X the sum of the components.
     pub fn displacement(&self, t: Real) -> (Real, Real, Real) {
         let (r, dr, ddr) = ramp(t, self.ramp);
         if let Some(s) = &self.solitary {
             return s.displacement(t);
         }
-        if let Some(p) = &self.packet {
-            let (x, v, a) = p.displacement(t);
+        let series = match (&self.packet, &self.sea) {
+            (Some(p), _) => Some(p.displacement(t)),
+            (_, Some(s)) => Some(s.displacement(t)),
+            _ => None,
+        };
+        if let Some((x, v, a)) = series {
             return (r * x, dr * x + r * v, ddr * x + 2.0 * dr * v + r * a);
         }
         let a = 0.5 * self.stroke;
@@ -202,13 +216,16 @@ impl Wavemaker {
     }
 
     /// Wave height H_w (m) of the progressive wave predicted by Biesel's linear transfer function.
-    /// For a packet: twice the linear crest elevation at the focus.
+    /// For a packet: twice the linear crest elevation at the focus; for a sea, its Hm0.
     pub fn biesel_wave_height(&self, g: Real) -> Real {
         if let Some(p) = &self.packet {
             return 2.0 * p.focus_amplitude();
         }
         if let Some(s) = &self.solitary {
             return 2.0 * s.wave.height;
+        }
+        if let Some(s) = &self.sea {
+            return s.hm0();
         }
         let k = theory::wavenumber(self.omega, self.depth, g);
         let tf = match self.kind {
@@ -233,6 +250,7 @@ mod tests {
             depth: 1.0,
             packet: None,
             solitary: None,
+            sea: None,
         }
     }
 
