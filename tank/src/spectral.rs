@@ -233,7 +233,7 @@ fn segment_transforms(
 
 /// The one-sided density factor of bin k: 2 dt / sum w^2 (1 dt / sum w^2 at 0 and L/2).
 fn density_factor(k: usize, len: usize, dt: Real, wsum2: Real) -> Real {
-    let one_sided = if k == 0 || (len % 2 == 0 && k == len / 2) {
+    let one_sided = if k == 0 || (len.is_multiple_of(2) && k == len / 2) {
         1.0
     } else {
         2.0
@@ -363,16 +363,13 @@ pub fn zero_crossing(x: &[Real], dt: Real) -> Result<ZeroCrossing, SpectralError
             .iter()
             .copied()
             .enumerate()
-            .fold(
-                (0, Real::NAN),
-                |(bi, bh), (i, h)| {
-                    if !(h <= bh) {
-                        (i, h)
-                    } else {
-                        (bi, bh)
-                    }
-                },
-            );
+            .fold((0, Real::NAN), |(bi, bh), (i, h)| {
+                if h > bh || bh.is_nan() {
+                    (i, h)
+                } else {
+                    (bi, bh)
+                }
+            });
     let mut sorted = heights.clone();
     sorted.sort_by(|a, b| b.total_cmp(a));
     let third = (count / 3).max(1).min(count);
@@ -406,6 +403,8 @@ pub fn resolution_threshold() -> Real {
 /// [n, sum e^{2ikx}; sum e^{-2ikx}, n] [A_i; A_r] = [sum B e^{ikx}; sum B e^{-ikx}]
 /// are solved here for any number of probes. The densities are those of [`welch`]
 /// with |A_i|^2, |A_r|^2 in place of |X_k|^2, averaged over the segments.
+// The segment index runs over every probe's transforms at once.
+#[allow(clippy::needless_range_loop)]
 pub fn reflection(
     x: &[&[Real]],
     pos: &[Real],
@@ -532,7 +531,7 @@ mod tests {
                     window,
                 },
             )
-            .unwrap();
+            .expect("valid test input");
             assert_eq!(sp.segment_length, 1024);
             let p = sp.parameters(0.0, Real::INFINITY);
             assert_relative_eq!(p.m0, var, max_relative = 1e-12);
@@ -564,7 +563,7 @@ mod tests {
         // between the first and the last up-crossing, every one 0.2 high.
         let dt = 0.01;
         let x = sines(10_000, dt, &[(0.1, 0.5, -0.5 * PI + 0.3)]);
-        let z = zero_crossing(&x, dt).unwrap();
+        let z = zero_crossing(&x, dt).expect("valid test input");
         assert_eq!(z.count, 49);
         assert_relative_eq!(z.t_mean, 2.0, max_relative = 1e-6);
         assert_relative_eq!(z.h_max, 0.2, max_relative = 1e-3);
@@ -578,7 +577,7 @@ mod tests {
                 y.push(a * (2.0 * PI * (i as Real + 0.5) / 100.0).sin());
             }
         }
-        let z = zero_crossing(&y, 0.01).unwrap();
+        let z = zero_crossing(&y, 0.01).expect("valid test input");
         assert_eq!(z.count, 28);
         assert_relative_eq!(z.h_max, 2.0, max_relative = 1e-3);
         assert_relative_eq!(z.h_third, 2.0, max_relative = 1e-3);
@@ -634,7 +633,7 @@ mod tests {
             .collect();
         for np in [2, 3] {
             let refs: Vec<&[Real]> = recs[..np].iter().map(|r| r.as_slice()).collect();
-            let r = reflection(&refs, &xs[..np], dt, depth, G, opts).unwrap();
+            let r = reflection(&refs, &xs[..np], dt, depth, G, opts).expect("valid test input");
             for &(_, f, _, _) in &comps {
                 let k = (f / df).round() as usize;
                 assert!(r.resolved[k], "{np} probes, f = {f}");
@@ -650,7 +649,7 @@ mod tests {
             .map(|&x| standing_mix(n, dt, x, depth, &comps, 0.0))
             .collect();
         let refs: Vec<&[Real]> = recs.iter().map(|r| r.as_slice()).collect();
-        let r = reflection(&refs, &xs, dt, depth, G, opts).unwrap();
+        let r = reflection(&refs, &xs, dt, depth, G, opts).expect("valid test input");
         assert!(r.coefficient(15.0 * df, 36.0 * df).0 < 1e-9);
     }
 
@@ -679,7 +678,7 @@ mod tests {
                 ..Default::default()
             },
         )
-        .unwrap();
+        .expect("valid test input");
         assert!(!r.resolved[20] && r.incident[20].is_nan());
     }
 

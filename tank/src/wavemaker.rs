@@ -107,7 +107,7 @@ pub struct Wavemaker {
     pub solitary: Option<GoringPiston>,
     /// The irregular sea that replaces the sinusoid, if `[wavemaker.spectrum]`
     /// (then `stroke` is twice the bound on |X|, `omega` the peak's).
-    pub sea: Option<Sea>,
+    pub sea: Option<Box<Sea>>,
 }
 
 impl Wavemaker {
@@ -123,11 +123,11 @@ impl Wavemaker {
             _ => None,
         };
         let sea = match spec {
-            WavemakerSpec::Spectrum(s) => Some(Sea::new(s, depth, g)),
+            WavemakerSpec::Spectrum(s) => Some(Box::new(Sea::new(s, depth, g))),
             _ => None,
         };
         let stroke = match (&packet, &solitary) {
-            _ if sea.is_some() => 2.0 * sea.as_ref().map_or(0.0, Sea::displacement_bound),
+            _ if sea.is_some() => 2.0 * sea.as_ref().map_or(0.0, |s| s.displacement_bound()),
             (Some(p), _) => 2.0 * p.displacement_bound(),
             // The piston travels from 0 to S: the stroke either side of x = 0 is 2S.
             (_, Some(s)) => 2.0 * s.stroke(),
