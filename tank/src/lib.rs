@@ -17,6 +17,8 @@ pub mod metrics;
 pub mod output;
 pub mod packet;
 pub mod schedule;
+pub mod sea;
+pub mod spectral;
 pub mod theory;
 pub mod vtk;
 pub mod wavemaker;
