@@ -64,9 +64,7 @@ pub fn describe(case: &Case, solver: SolverChoice, particles: Option<u64>) -> St
             let hk = sp.h_over_dx * dx;
             let dt = case.sph_dt().unwrap_or(Real::NAN);
             let domain = tank::domain::sph_domain(case);
-            let n = particles.map_or((domain.end / dx).round() * (h / dx).round(), |p| {
-                p as Real
-            });
+            let n = particles.map_or((domain.end / dx).round() * (h / dx).round(), |p| p as Real);
             let steps = (case.output.t_end / dt).ceil();
             let nu = theory::sph_viscosity(sp.alpha, c0, hk);
             let _ = writeln!(s, "  sph: H/dx = {}, dx = {dx:.5} m, h/dx = {:.4}, particles = {n}, c0 = {c0:.3} m/s, dt = {dt:.4e} s, steps = {steps}", sp.resolution, sp.h_over_dx);

@@ -79,8 +79,11 @@ fn dw_07_keeps_its_furthest_probe_out_of_the_zone() {
 /// c_g t_end = 12.3 m), and for the standing wave, the SPH keeps the whole tank.
 #[test]
 fn waves_reaching_the_end_wall_keep_the_whole_tank() {
-    let case = bundled("regular/dw_01.toml", &["tank.length=12.0", "sph.domain_end=\"auto\""])
-        .expect("loads");
+    let case = bundled(
+        "regular/dw_01.toml",
+        &["tank.length=12.0", "sph.domain_end=\"auto\""],
+    )
+    .expect("loads");
     let d = sph_domain(&case);
     assert_eq!(
         (d.origin, d.end, d.damping_length),
@@ -94,7 +97,11 @@ fn waves_reaching_the_end_wall_keep_the_whole_tank() {
     let c = bundled("regular/dw_01.toml", &[]).expect("loads");
     let d = sph_domain(&c);
     assert_eq!((d.origin, d.end), (DomainOrigin::Whole, 23.9));
-    assert!(d.reason.contains("\"auto\" would end it at 14.28 m (59.8%"), "{}", d.reason);
+    assert!(
+        d.reason.contains("\"auto\" would end it at 14.28 m (59.8%"),
+        "{}",
+        d.reason
+    );
     // "off" and the tank's own length are the whole tank too.
     for v in ["\"off\"", "23.9"] {
         let set = format!("sph.domain_end={v}");
