@@ -37,7 +37,7 @@ LOG=$ROOT/campaign.log
 log() { echo "$(date -u +%FT%TZ) $*" | tee -a "$LOG"; }
 
 exec 9>"$ROOT/lock"
-if ! flock -n 9; then
+if [ $DRY = 0 ] && ! flock -n 9; then
   echo "paper-campaign: another queue holds $ROOT/lock; nothing started"
   exit 0
 fi
@@ -114,6 +114,9 @@ grep -v '^\s*#' "$LIST" | grep -v '^\s*$' | while read -r name solver case res e
   log "end $name rc $rc after ${wall}s: $s ($st)"
   if [ "$s" = finished ]; then
     collect "$name" "$d"
+  elif [ "$rc" = 2 ]; then
+    # refused before it ran (bad input, written in its stderr.log): the queue goes on
+    log "refused $name: $(tail -1 "$d/stderr.log")"
   else
     # interrupted or killed: leave the rest of the queue for the next start
     log "queue stopped at $name"
