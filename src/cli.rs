@@ -622,7 +622,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 }
             }
             if let (Some(p), Some(q)) = (particles, advice.sph.as_mut()) {
-                q.particles = p;
+                // The set-up's particles fill the SPH's domain: the whole tank's only
+                // when the domain is not trimmed.
+                if !q.domain.is_trimmed() {
+                    q.particles = p;
+                }
+                q.domain_particles = p;
             }
             if json {
                 let mut v = serde_json::to_value(&advice)?;

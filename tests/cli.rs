@@ -776,3 +776,27 @@ fn a_batch_run_prints_progress_lines() {
     assert!(lines.last().is_some_and(|l| l.contains("(100%)")), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `nwt check` on a trimmed SPH domain: the run's set-up counts the domain's
+/// particles, the whole tank keeps its own count (DW_01 at H/dx = 20: 478 x 20 = 9,560
+/// in the 23.9 H tank; the front's domain ends at 14.3 m, 286 x 20 = 5,720).
+#[test]
+fn check_counts_the_trimmed_domain_and_the_whole_tank_apart() {
+    let out = nwt()
+        .args([
+            "check",
+            "dw_01",
+            "--resolution",
+            "20",
+            "--set",
+            "sph.domain_end=\"auto\"",
+        ])
+        .output()
+        .expect("nwt check runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    assert!(
+        text.contains("5720 (fluid, in the SPH domain; 9560 in the whole tank)"),
+        "{text}"
+    );
+}

@@ -1201,7 +1201,10 @@ impl Case {
             }
             let dx = s.dx(h);
             let nx = t.length / dx;
-            if (nx - nx.round()).abs() > 1e-6 * nx.max(1.0) {
+            // A trimmed SPH domain ends on a whole number of spacings by construction
+            // (crate::domain): only a whole tank's length must be one.
+            let whole_tank = !crate::domain::sph_domain(self).is_trimmed();
+            if whole_tank && (nx - nx.round()).abs() > 1e-6 * nx.max(1.0) {
                 return Err(bad(
                     "sph.resolution",
                     s.resolution,

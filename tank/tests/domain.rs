@@ -168,3 +168,27 @@ fn domain_ends_the_sph_cannot_use_are_refused() {
     let e = bundled("standing_wave.toml", &["sph.domain_end=0.5"]).expect_err("refused");
     assert!(e.to_string().contains("initial wave"), "{e}");
 }
+
+/// The paper's ladder 32.5, 65, 130 for DW_01: the 23.9 H tank is not a whole number
+/// of dx at 32.5 or 65, but a trimmed domain ends on one, so it is the SPH's domain
+/// that must be whole, not the tank.
+#[test]
+fn a_trimmed_domain_need_not_make_the_tank_whole_in_dx() {
+    for r in [32.5, 65.0] {
+        let res = format!("sph.resolution={r}");
+        let e = bundled("regular/dw_01.toml", &[&res]).expect_err("the whole tank is refused");
+        assert!(
+            e.to_string().contains("whole number of particle spacings"),
+            "{e}"
+        );
+        let c = bundled("regular/dw_01.toml", &[&res, "sph.domain_end=\"auto\""])
+            .expect("the trimmed domain loads");
+        let d = sph_domain(&c);
+        let n = d.end * r;
+        assert!(
+            d.is_trimmed() && (n - n.round()).abs() < 1e-9,
+            "H/dx {r}: end {} m",
+            d.end
+        );
+    }
+}
