@@ -761,7 +761,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 out!("{}", crate::plan::listing(&name, &planned, n_threads));
                 return Ok(ExitCode::SUCCESS);
             }
-            eprintln!("{}", crate::plan::summary_line(&name, &planned, n_threads));
+            if !planned.is_empty() {
+                eprintln!("{}", crate::plan::summary_line(&name, &planned, n_threads));
+            }
             let (pool, n) = pool(threads)?;
             match which {
                 ReportKind::StandingWave => {
