@@ -37,6 +37,7 @@ fn convergence_probe(case: &str) -> Option<&'static str> {
 /// One collected run.
 #[derive(Debug, Clone)]
 struct Run {
+    dir: PathBuf,
     name: String,
     summary: Summary,
     case: Case,
@@ -95,6 +96,7 @@ fn load_run(dir: &Path) -> Result<Run> {
         .map(|s| s.split_whitespace().skip(2).collect::<Vec<_>>().join(" "))
         .unwrap_or_default();
     Ok(Run {
+        dir: dir.to_path_buf(),
         name,
         summary,
         case,
@@ -191,13 +193,13 @@ pub fn paper(results: &Path, out: &Path) -> Result<()> {
             results.display()
         );
     }
-    let mut runs = Vec::new();
-    for d in &dirs {
-        runs.push((d.clone(), load_run(d)?));
-    }
+    let runs = dirs
+        .iter()
+        .map(|d| load_run(d))
+        .collect::<Result<Vec<_>>>()?;
     // Runs by case and solver, each sorted by resolution.
     let mut by_case: BTreeMap<(String, String), Vec<&Run>> = BTreeMap::new();
-    for (_, r) in &runs {
+    for r in &runs {
         by_case
             .entry((r.summary.case.clone(), r.summary.solver.clone()))
             .or_default()
@@ -234,14 +236,9 @@ pub fn paper(results: &Path, out: &Path) -> Result<()> {
             None => convergence(list, |r| r.surface.as_ref().map(|(_, s)| s)),
         };
         for r in list {
-            let dir = &runs
-                .iter()
-                .find(|(_, x)| x.name == r.name)
-                .map(|(d, _)| d.clone())
-                .unwrap_or_default();
             let beta = match &r.case.initial {
                 Some(InitialCondition::StandingWave(w)) => {
-                    standing_beta_ratio(dir, &r.case, w).unwrap_or(Real::NAN)
+                    standing_beta_ratio(&r.dir, &r.case, w).unwrap_or(Real::NAN)
                 }
                 _ => Real::NAN,
             };
@@ -337,7 +334,7 @@ pub fn paper(results: &Path, out: &Path) -> Result<()> {
         "| run | case | solver | resolution | steps | wall (s) | threads | status |"
     );
     let _ = writeln!(md, "|---|---|---|---:|---:|---:|---:|---|");
-    for (_, r) in &runs {
+    for r in &runs {
         let s = &r.summary;
         let _ = writeln!(
             md,
