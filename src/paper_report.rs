@@ -14,7 +14,6 @@ use tank::case::{Case, InitialCondition, StandingWaveSpec};
 use tank::math::Real;
 use tank::metrics::{convergence_rate_ratio, l1_difference, relative_error, Signal};
 use tank::output::{read_csv, write_atomic, Summary};
-use tank::theory;
 
 /// The paper's values for a case: eps_R against the BEM at its own resolution
 /// (Section 3.2: DW_01-03) and the convergence rate C (Fig. 10: IW_04 at x = 18 H).
@@ -160,15 +159,11 @@ fn standing_beta_ratio(dir: &Path, case: &Case, wave: &StandingWaveSpec) -> Resu
     let sp = case.sph.as_ref().context("the standing wave has [sph]")?;
     let (_, cols) = read_csv(&dir.join("energy.csv"))
         .with_context(|| format!("{}/energy.csv", dir.display()))?;
-    let (h, g) = (case.depth(), case.gravity());
-    let lambda = wave.wavelength.unwrap_or(case.tank.length);
-    let k = 2.0 * std::f64::consts::PI / lambda;
-    let omega = theory::omega_from_wavelength(lambda, h, g);
-    let c0 = sp.c0_factor * (g * h).sqrt();
-    let nu = theory::sph_viscosity(sp.alpha, c0, sp.h_over_dx * sp.dx(h));
+    let (beta_theory, omega) =
+        crate::report::lighthill_beta(case, sp, wave.wavelength.unwrap_or(case.tank.length));
     let (beta, _) = crate::report::fit_decay(&cols[0], &cols[1], std::f64::consts::PI / omega)
         .context("fitting the decay of E_kin")?;
-    Ok(beta / theory::lighthill_beta(nu, k))
+    Ok(beta / beta_theory)
 }
 
 fn fmt(v: Option<Real>, digits: usize) -> String {

@@ -285,6 +285,20 @@ pub fn standing_wave_case(
     Ok(source.load(&set)?)
 }
 
+/// Lighthill's damping rate of eq. (9) for a standing wave of length `wavelength` (m) in
+/// `case`'s tank, beta = 4 nu k^2 with the SPH's viscosity nu = alpha c0 h/8 (eq. 6), and
+/// the wave's omega (rad/s).
+pub fn lighthill_beta(case: &Case, sp: &tank::case::SphParams, wavelength: Real) -> (Real, Real) {
+    let (h, g) = (case.depth(), case.gravity());
+    let c0 = sp.c0_factor * (g * h).sqrt();
+    let nu = theory::sph_viscosity(sp.alpha, c0, sp.h_over_dx * sp.dx(h));
+    let k = 2.0 * PI / wavelength;
+    (
+        theory::lighthill_beta(nu, k),
+        theory::omega_from_wavelength(wavelength, h, g),
+    )
+}
+
 fn run_standing(
     case: &Case,
     label: &str,
@@ -300,11 +314,7 @@ fn run_standing(
     let (_, cols) = read_csv(&out.join("energy.csv"))?;
     let (t, e) = (cols[0].clone(), cols[1].clone());
     let (_, pc) = read_csv(&out.join("probes.csv"))?;
-    let dx = sp.dx(1.0);
-    let c0 = sp.c0_factor * (case.gravity()).sqrt();
-    let nu = theory::sph_viscosity(sp.alpha, c0, sp.h_over_dx * dx);
-    let k = 2.0 * PI;
-    let omega = theory::omega_from_wavelength(1.0, 1.0, case.gravity());
+    let (beta_theory, omega) = lighthill_beta(case, sp, 1.0);
     let half = PI / omega;
     let (beta_fit, _) = fit_decay(&t, &e, half).unwrap_or((Real::NAN, 0.0));
     let period = mean_period(&pc[0], &pc[1]).unwrap_or(Real::NAN);
@@ -312,7 +322,7 @@ fn run_standing(
         label: label.to_owned(),
         resolution: sp.resolution as u32,
         a_over_dx,
-        beta_theory: theory::lighthill_beta(nu, k),
+        beta_theory,
         beta_fit,
         period,
         summary,
