@@ -6,6 +6,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
+mod common;
+use common::run_ok;
+
 fn nwt() -> Command {
     Command::new(env!("CARGO_BIN_EXE_nwt"))
 }
@@ -14,20 +17,6 @@ fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("nwt-ckpt-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     d
-}
-
-fn run_ok(args: &[&str], out: &Path) {
-    let st = nwt()
-        .args(args)
-        .arg("--out")
-        .arg(out)
-        .output()
-        .expect("runs");
-    assert!(
-        st.status.success(),
-        "nwt {args:?}: {}",
-        String::from_utf8_lossy(&st.stderr)
-    );
 }
 
 fn spawn(args: &[&str], out: &Path) -> Child {

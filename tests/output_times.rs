@@ -5,7 +5,8 @@
 //! and every free-surface snapshot taken at the time its file is named for.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+
+mod common;
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("nwt-times-{}-{name}", std::process::id()));
@@ -14,17 +15,7 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn run(args: &[&str], out: &Path) -> serde_json::Value {
-    let st = Command::new(env!("CARGO_BIN_EXE_nwt"))
-        .args(args)
-        .arg("--out")
-        .arg(out)
-        .output()
-        .expect("runs");
-    assert!(
-        st.status.success(),
-        "nwt {args:?}: {}",
-        String::from_utf8_lossy(&st.stderr)
-    );
+    common::run_ok(args, out);
     serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
         .expect("json")
 }

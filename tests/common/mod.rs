@@ -1,4 +1,5 @@
-//! What the program's end-to-end tests share.
+//! What the program's end-to-end tests share (each test file uses part of it).
+#![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 
@@ -21,4 +22,20 @@ pub fn bundled_case_files() -> Vec<PathBuf> {
     );
     out.sort();
     out
+}
+
+/// Runs `nwt ARGS --out OUT` and fails the test, with the program's stderr, unless it
+/// exits 0.
+pub fn run_ok(args: &[&str], out: &Path) {
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_nwt"))
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .expect("runs");
+    assert!(
+        st.status.success(),
+        "nwt {args:?}: {}",
+        String::from_utf8_lossy(&st.stderr)
+    );
 }
