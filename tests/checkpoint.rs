@@ -188,6 +188,91 @@ fn sph_sea_resume_after_sigkill_is_bit_identical_and_thread_independent() {
     let _ = std::fs::remove_dir_all(&two);
 }
 
+/// The same sea in the coupled tank (BEM from the paddle to the SPH at x_c = 6 H): the
+/// seeded series goes on after a resume as in one run, one thread gives the bits of two,
+/// and the BEM's records near the paddle are the pure BEM's (eps_R at most 0.005: the two
+/// BEMs differ only beyond x = 6 H, in their domains' ends and beaches; measured 0.0011-0.0012).
+#[test]
+fn coupled_sea_resume_after_sigkill_is_bit_identical_and_thread_independent() {
+    let args = |solver: &'static str, threads: &'static str| -> Vec<&'static str> {
+        let mut v = vec![
+            "run",
+            "irregular/jonswap",
+            "--solver",
+            solver,
+            "--set",
+            "wavemaker.spectrum.components=2",
+            "--set",
+            "wavemaker.spectrum.ramp=1",
+            "--set",
+            "tank.length=12",
+            "--set",
+            "bem.beach_length=4",
+            "--t-end",
+            "4",
+            "--threads",
+            threads,
+            "--checkpoint-every",
+            "0.5",
+            "--set",
+            "output.snapshots=[1.0,3.0]",
+        ];
+        if solver == "coupled" {
+            v.extend([
+                "--set",
+                "sph.resolution=8",
+                "--set",
+                "sph.damping_length=3",
+                "--set",
+                "coupling.x_c=6",
+                "--set",
+                "coupling.overlap=1",
+                "--set",
+                "coupling.beach_length=6",
+                "--set",
+                "coupling.boundary=\"buffer\"",
+            ]);
+        }
+        v
+    };
+    resume_matches_uninterrupted("coupled-sea", &args("coupled", "2"));
+    let (one, two, bem) = (
+        scratch("coupled-sea-1"),
+        scratch("coupled-sea-2"),
+        scratch("coupled-sea-bem"),
+    );
+    run_ok(&args("coupled", "1"), &one);
+    run_ok(&args("coupled", "2"), &two);
+    run_ok(&args("bem", "1"), &bem);
+    for f in ["probes.csv", "energy.csv"] {
+        let (a, b) = (
+            std::fs::read(one.join(f)).expect("one thread"),
+            std::fs::read(two.join(f)).expect("two threads"),
+        );
+        assert!(a.len() > 500 && a == b, "{f} differs between 1 and 2 threads");
+    }
+    let read = |dir: &Path| -> Vec<Vec<f64>> {
+        std::fs::read_to_string(dir.join("probes.csv"))
+            .expect("probes")
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().expect("number")).collect())
+            .collect()
+    };
+    let (c, b) = (read(&two), read(&bem));
+    assert_eq!(c.len(), b.len(), "the same output rows");
+    // g1, g2, g3 at 2.5, 3 and 3.8 H: the BEM's domain in the coupled run.
+    for col in 1..=3 {
+        let num: f64 = c.iter().zip(&b).map(|(x, y)| (x[col] - y[col]).powi(2)).sum();
+        let den: f64 = b.iter().map(|y| y[col] * y[col]).sum();
+        let eps = (num / den).sqrt();
+        assert!(den > 0.0 && eps < 0.005, "probe {col}: eps_R {eps} against the BEM alone");
+    }
+    for d in [&one, &two, &bem] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
 const BEM_ARGS: &[&str] = &[
     "run",
     "extreme/bem_steep_breaking",
