@@ -249,7 +249,10 @@ fn coupled_sea_resume_after_sigkill_is_bit_identical_and_thread_independent() {
             std::fs::read(one.join(f)).expect("one thread"),
             std::fs::read(two.join(f)).expect("two threads"),
         );
-        assert!(a.len() > 500 && a == b, "{f} differs between 1 and 2 threads");
+        assert!(
+            a.len() > 500 && a == b,
+            "{f} differs between 1 and 2 threads"
+        );
     }
     let read = |dir: &Path| -> Vec<Vec<f64>> {
         std::fs::read_to_string(dir.join("probes.csv"))
@@ -263,10 +266,17 @@ fn coupled_sea_resume_after_sigkill_is_bit_identical_and_thread_independent() {
     assert_eq!(c.len(), b.len(), "the same output rows");
     // g1, g2, g3 at 2.5, 3 and 3.8 H: the BEM's domain in the coupled run.
     for col in 1..=3 {
-        let num: f64 = c.iter().zip(&b).map(|(x, y)| (x[col] - y[col]).powi(2)).sum();
+        let num: f64 = c
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x[col] - y[col]).powi(2))
+            .sum();
         let den: f64 = b.iter().map(|y| y[col] * y[col]).sum();
         let eps = (num / den).sqrt();
-        assert!(den > 0.0 && eps < 0.005, "probe {col}: eps_R {eps} against the BEM alone");
+        assert!(
+            den > 0.0 && eps < 0.005,
+            "probe {col}: eps_R {eps} against the BEM alone"
+        );
     }
     for d in [&one, &two, &bem] {
         let _ = std::fs::remove_dir_all(d);
