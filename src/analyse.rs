@@ -20,6 +20,8 @@ pub struct AnalyseOptions {
     pub welch: WelchOptions,
     /// Samples before this time (s) are left out (the ramp, the first wave front).
     pub t_start: Real,
+    /// Samples after this time (s) are left out (e.g. before a reflection returns).
+    pub t_end: Option<Real>,
     /// Probes whose records are split into incident and reflected waves (two or more).
     pub reflection: Vec<String>,
     /// Where the probes are and how deep the water is: the case as run.
@@ -44,7 +46,7 @@ type Records = (Real, Real, Vec<String>, Vec<Vec<Real>>);
 
 /// The probe records resampled on a uniform grid from `t_start`: (t0, dt, names,
 /// records), t0 the grid's first time (s).
-fn records(dir: &Path, t_start: Real) -> Result<Records> {
+fn records(dir: &Path, t_start: Real, t_end: Option<Real>) -> Result<Records> {
     let path = dir.join("probes.csv");
     let (names, cols) = read_csv(&path).with_context(|| format!("reading {}", path.display()))?;
     // The first column is the time whatever its header says; the probes follow.
@@ -56,12 +58,16 @@ fn records(dir: &Path, t_start: Real) -> Result<Records> {
     }
     let t = &cols[0];
     let first = t.iter().position(|&v| v >= t_start).unwrap_or(t.len());
-    let t = &t[first..];
+    let last = t_end.map_or(t.len(), |te| {
+        t.iter().rposition(|&v| v <= te).map_or(0, |i| i + 1)
+    });
+    let t = &t[first..last.max(first)];
     if t.len() < 32 {
         bail!(
-            "{}: {} samples from t = {t_start} s, too few to analyse (at least 32)",
+            "{}: {} samples from t = {t_start} s{}, too few to analyse (at least 32)",
             path.display(),
-            t.len()
+            t.len(),
+            t_end.map_or(String::new(), |te| format!(" to {te} s"))
         );
     }
     // The solvers write rows at their steps nearest the probe interval: resample
@@ -71,7 +77,7 @@ fn records(dir: &Path, t_start: Real) -> Result<Records> {
     let grid: Vec<Real> = (0..n).map(|i| t[0] + i as Real * dt).collect();
     let recs = cols[1..]
         .iter()
-        .map(|c| interpolate(t, &c[first..], &grid))
+        .map(|c| interpolate(t, &c[first..first + n], &grid))
         .collect();
     Ok((t[0], dt, names[1..].to_vec(), recs))
 }
@@ -96,7 +102,7 @@ fn interpolate(t: &[Real], y: &[Real], at: &[Real]) -> Vec<Real> {
 
 /// Runs the analysis and writes DIR/analysis; returns the files written.
 pub fn analyse(o: &AnalyseOptions) -> Result<Vec<PathBuf>> {
-    let (t0, dt, names, recs) = records(&o.dir, o.t_start)?;
+    let (t0, dt, names, recs) = records(&o.dir, o.t_start, o.t_end)?;
     let (f_lo, f_hi) = o.band.unwrap_or((0.0, Real::INFINITY));
     let mut results = Vec::new();
     for (name, r) in names.iter().zip(&recs) {
@@ -110,6 +116,7 @@ pub fn analyse(o: &AnalyseOptions) -> Result<Vec<PathBuf>> {
             crossing,
         });
     }
+    let mut regular = None;
     let refl = if o.reflection.is_empty() {
         None
     } else {
@@ -131,9 +138,14 @@ pub fn analyse(o: &AnalyseOptions) -> Result<Vec<PathBuf>> {
             x.push(recs[i].as_slice());
             pos.push(px);
         }
-        let r = spectral::reflection(&x, &pos, dt, case.depth(), case.gravity(), o.welch)
-            .context("the reflection analysis")?;
-        Some(r)
+        if let Some(omega) = regular_omega(case) {
+            regular = Some(regular_reflection(&x, &pos, t0, dt, omega, case)?);
+            None
+        } else {
+            let r = spectral::reflection(&x, &pos, dt, case.depth(), case.gravity(), o.welch)
+                .context("the reflection analysis")?;
+            Some(r)
+        }
     };
     let sea = match o
         .case
@@ -157,6 +169,9 @@ pub fn analyse(o: &AnalyseOptions) -> Result<Vec<PathBuf>> {
         sea.as_ref(),
         reference.as_ref(),
     )?;
+    if let Some(r) = &regular {
+        written.push(write_regular_reflection(o, r)?);
+    }
     if !o.damping.is_empty() {
         let (Some(case), Some(sea), Some(rf)) = (&o.case, &sea, &reference) else {
             bail!("--damping needs the case's generated sea ([wavemaker.spectrum]): pass --case, or analyse a run that wrote run.json");
@@ -813,6 +828,112 @@ fn write_damping(
     text.push_str(&md);
     write(&out.join("analysis.md"), &text)?;
     write(&out.join("damping.csv"), &csv)
+}
+
+/// A regular wave's first harmonic split into the incident and the reflected wave.
+struct RegularReflection {
+    /// The paddle's frequency (Hz) and its linear wavenumber (1/m).
+    f: Real,
+    k: Real,
+    /// Amplitudes (m) of the incident and reflected first harmonic.
+    incident: Real,
+    reflected: Real,
+    /// The window analysed (s) and its length in periods.
+    t_from: Real,
+    t_to: Real,
+    periods: Real,
+}
+
+/// The angular frequency (rad/s) of a case's regular wave maker (piston or flap with
+/// one period); `None` for a packet, a solitary wave, a sea or no paddle.
+fn regular_omega(case: &tank::Case) -> Option<Real> {
+    use tank::case::WavemakerSpec as W;
+    match case.wavemaker.as_ref()? {
+        w @ (W::Piston(_) | W::Flap(_)) => Some(w.omega(case.depth(), case.gravity())),
+        _ => None,
+    }
+}
+
+/// The paddle's frequency is known: fit its first three harmonics (f, 2f, 3f, so that
+/// the nonlinear ones do not leak into the first) at each probe by least squares, then
+/// split the first harmonic's complex amplitudes B_p = A_i e^{-i k x_p} + A_r e^{i k x_p}
+/// (Goda & Suzuki 1976 for two probes, Mansard & Funke 1980 for more). The window need
+/// not hold whole periods, but must hold at least one.
+fn regular_reflection(
+    x: &[&[Real]],
+    pos: &[Real],
+    t0: Real,
+    dt: Real,
+    omega: Real,
+    case: &tank::Case,
+) -> Result<RegularReflection> {
+    let f = omega / (2.0 * PI);
+    let n = x[0].len();
+    let span = (n - 1) as Real * dt;
+    if span * f < 1.0 {
+        bail!(
+            "--reflection: the window [{t0:.4}, {:.4}] s is shorter than one period of the wave maker ({:.4} s)",
+            t0 + span,
+            1.0 / f
+        );
+    }
+    let fit = spectral::fit_sinusoids(x, t0, dt, &[f, 2.0 * f, 3.0 * f])
+        .context("fitting the wave maker's harmonics")?;
+    let k = tank::theory::wavenumber(omega, case.depth(), case.gravity());
+    let rows: Vec<usize> = (0..x.len()).collect();
+    let split = spectral::split_components(&fit, &rows, pos, &[k, 0.0, 0.0]);
+    let Some((incident, reflected)) = split[0] else {
+        bail!(
+            "--reflection: the probes at {:?} m do not resolve the split at the wave maker's wavelength {:.4} m (put them about a quarter wavelength apart)",
+            pos,
+            2.0 * PI / k
+        );
+    };
+    Ok(RegularReflection {
+        f,
+        k,
+        incident,
+        reflected,
+        t_from: t0,
+        t_to: t0 + span,
+        periods: span * f,
+    })
+}
+
+fn write_regular_reflection(o: &AnalyseOptions, r: &RegularReflection) -> Result<PathBuf> {
+    let mut csv =
+        String::from("f_hz,k_per_m,incident_m,reflected_m,k_r,t_from_s,t_to_s,periods,probes\n");
+    writeln!(
+        csv,
+        "{},{},{},{},{},{},{},{},{}",
+        format_real(r.f),
+        format_real(r.k),
+        format_real(r.incident),
+        format_real(r.reflected),
+        format_real(r.reflected / r.incident),
+        format_real(r.t_from),
+        format_real(r.t_to),
+        format_real(r.periods),
+        o.reflection.join(" ")
+    )?;
+    let out = o.dir.join("analysis");
+    let mut text = std::fs::read_to_string(out.join("analysis.md")).unwrap_or_default();
+    write!(
+        text,
+        "\nReflection of the wave maker's regular wave (f = {:.4} Hz, k = {:.4} 1/m; its first three harmonics fitted by least squares at probes {} over [{:.4}, {:.4}] s, {:.2} periods; the first harmonic split, {}): incident amplitude {:.4e} m, reflected {:.4e} m, **K_r = {:.4}**.\n",
+        r.f,
+        r.k,
+        o.reflection.join(", "),
+        r.t_from,
+        r.t_to,
+        r.periods,
+        if o.reflection.len() == 2 { "Goda & Suzuki (1976)" } else { "Mansard & Funke (1980)" },
+        r.incident,
+        r.reflected,
+        r.reflected / r.incident
+    )?;
+    write(&out.join("analysis.md"), &text)?;
+    write(&out.join("reflection_regular.csv"), &csv)
 }
 
 fn write(path: &Path, text: &str) -> Result<PathBuf> {

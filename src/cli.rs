@@ -263,7 +263,13 @@ enum Command {
         /// Leave out the samples before T seconds (the ramp, the first front).
         #[arg(long, value_name = "T", default_value_t = 0.0)]
         t_start: f64,
+        /// Leave out the samples after T seconds (e.g. before a reflection returns).
+        #[arg(long, value_name = "T")]
+        t_end: Option<f64>,
         /// Probes to split into incident and reflected waves (two or more, comma separated).
+        /// For a regular wave maker (a piston or flap of one period): its first harmonic's
+        /// incident and reflected amplitudes and K_r, fitted at the paddle's frequency
+        /// (analysis/reflection_regular.csv).
         #[arg(long, value_delimiter = ',')]
         reflection: Vec<String>,
         /// The case as run, for the probes' positions and the depth (default: DIR/run.json).
@@ -992,6 +998,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             segments,
             window,
             t_start,
+            t_end,
             reflection,
             case,
             band,
@@ -1012,6 +1019,11 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 return Ok(bad_input(format!(
                     "--reflection {}: the split needs two or more probes",
                     reflection[0]
+                )));
+            }
+            if let Some(te) = t_end.filter(|&te| !(te > t_start)) {
+                return Ok(bad_input(format!(
+                    "--t-end {te}: must be later than --t-start ({t_start} s)"
                 )));
             }
             let band = match band.as_deref().map(|b| {
@@ -1047,6 +1059,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     },
                 },
                 t_start,
+                t_end,
                 reflection,
                 case,
                 band,

@@ -227,3 +227,115 @@ fn analyse_measures_each_generated_component_by_least_squares() {
     assert_eq!(comps.lines().filter(|l| !l.starts_with('#')).count(), 41);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A regular wave of a piston (3 periods at steady state, as reports/sph-damping
+/// measures it) with a known reflection and second harmonic: `--reflection` fits the
+/// paddle's harmonics and splits the first into incident and reflected waves, so K_r
+/// and the amplitudes come back to the fit's round-off; the window ends at --t-end.
+#[test]
+fn analyse_splits_a_regular_wave_at_the_paddles_frequency() {
+    let dir = scratch("regular");
+    let case = dir.join("case.toml");
+    let (h, period) = (1.0, 2.0);
+    std::fs::write(
+        &case,
+        format!(
+            "[tank]\ndepth = {h}\nlength = 20.0\n[wavemaker.piston]\nstroke = 0.1\nperiod = {period}\n\
+             [output]\nt_end = 20.0\ninterval = 0.04\n\
+             [[output.probes]]\nname = \"x1\"\nx = 2.0\n[[output.probes]]\nname = \"x2\"\nx = 3.3\n"
+        ),
+    )
+    .expect("case");
+    let w = 2.0 * std::f64::consts::PI / period;
+    let (k, k2) = (wavenumber(w, h), wavenumber(2.0 * w, h));
+    let (ai, kr, a2) = (0.05, 0.13, 0.004);
+    // From t = 8 s; after 14 s a different wave (the window must end there).
+    let mut csv = String::from("t,x1,x2\n");
+    for i in 0..=500 {
+        let t = i as f64 * 0.04;
+        csv.push_str(&format!("{t}"));
+        for x in [2.0, 3.3] {
+            let eta = if t <= 14.0 + 1e-9 {
+                ai * (w * t - k * x + 0.7).cos()
+                    + kr * ai * (w * t + k * x - 1.9).cos()
+                    + a2 * (2.0 * w * t - k2 * x + 0.2).cos()
+            } else {
+                0.3 * (3.7 * t).sin()
+            };
+            csv.push_str(&format!(",{eta:.12e}"));
+        }
+        csv.push('\n');
+    }
+    std::fs::write(dir.join("probes.csv"), csv).expect("probes");
+    let st = Command::new(env!("CARGO_BIN_EXE_nwt"))
+        .arg("analyse")
+        .arg(&dir)
+        .args([
+            "--t-start",
+            "8",
+            "--t-end",
+            "14",
+            "--reflection",
+            "x1,x2",
+            "--case",
+        ])
+        .arg(&case)
+        .output()
+        .expect("runs");
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let text = std::fs::read_to_string(dir.join("analysis/reflection_regular.csv")).expect("csv");
+    let row: Vec<&str> = text.lines().nth(1).expect("a row").split(',').collect();
+    let v = |i: usize| -> f64 { row[i].parse().expect("number") };
+    assert!((v(0) - 1.0 / period).abs() < 1e-12, "f {}", row[0]);
+    assert!((v(2) - ai).abs() < 1e-9, "incident {}", row[2]);
+    assert!((v(3) - kr * ai).abs() < 1e-9, "reflected {}", row[3]);
+    assert!((v(4) - kr).abs() < 1e-8, "K_r {}", row[4]);
+    assert!(
+        (v(5) - 8.0).abs() < 1e-9 && (v(6) - 14.0).abs() < 1e-9,
+        "window {} {}",
+        row[5],
+        row[6]
+    );
+    let md = std::fs::read_to_string(dir.join("analysis/analysis.md")).expect("md");
+    assert!(md.contains("**K_r = 0.1300**"), "{md}");
+    // A window shorter than a period is refused, naming the window and the period.
+    let st = Command::new(env!("CARGO_BIN_EXE_nwt"))
+        .arg("analyse")
+        .arg(&dir)
+        .args([
+            "--t-start",
+            "8",
+            "--t-end",
+            "9.5",
+            "--segments",
+            "1",
+            "--reflection",
+            "x1,x2",
+            "--case",
+        ])
+        .arg(&case)
+        .output()
+        .expect("runs");
+    let err = String::from_utf8_lossy(&st.stderr);
+    assert!(
+        !st.status.success() && err.contains("shorter than one period"),
+        "{err}"
+    );
+    // --t-end before --t-start: exit 2, naming the flag.
+    let st = Command::new(env!("CARGO_BIN_EXE_nwt"))
+        .arg("analyse")
+        .arg(&dir)
+        .args(["--t-start", "8", "--t-end", "5"])
+        .output()
+        .expect("runs");
+    let err = String::from_utf8_lossy(&st.stderr);
+    assert!(
+        st.status.code() == Some(2) && err.contains("--t-end 5"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
