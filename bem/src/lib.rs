@@ -24,7 +24,8 @@
 //!   Longuet-Higgins & Cokelet smoothing, overturning detection.
 //! * [`interior`]: phi, velocity and pressure inside, with adaptive subdivision and
 //!   subtraction of the nearest node's second-order Taylor field.
-//! * [`solver`]: [`Simulation`] (set-up from a case, stepping) and the run loop
+//! * [`solver`]: [`Simulation`] (set-up from a case, stepping, checkpoint).
+//! * [`run`]: [`run::BemRun`], the simulation on the run driver ([`tank::driver`])
 //!   behind [`run_case`].
 //!
 //! Time scheme (`bem.time_scheme`): RK4 by default, or Grilli's second-order
@@ -42,6 +43,7 @@
 pub mod green;
 pub mod interior;
 pub mod mesh;
+pub mod run;
 pub mod solve;
 pub mod solver;
 pub mod stepping;
@@ -93,28 +95,7 @@ pub enum BemError {
     Checkpoint(#[from] tank::checkpoint::CheckpointError),
 }
 
-/// Options of a run given by the caller (the CLI).
-#[derive(Default)]
-pub struct RunOptions {
-    /// Free-surface nodes per wavelength; overrides the case's `bem.nodes_per_wavelength`.
-    pub resolution: Option<f64>,
-    /// End time (s); overrides the case's `output.t_end`.
-    pub t_end: Option<f64>,
-    /// Threads (informational: the run uses rayon's current pool, which the caller sets).
-    pub threads: usize,
-    /// Called after every step with the simulated time (s).
-    pub progress: Option<Box<dyn Fn(f64) + Send + Sync>>,
-    /// Interval (s) of the ParaView boundary snapshots vtk/boundary_NNNNNN.vtp and boundary.pvd.
-    pub vtk_every: Option<f64>,
-    /// Interval (s) of the checkpoints (`checkpoint.bin`, written atomically at the
-    /// first step at or after each multiple of the interval).
-    pub checkpoint_every: Option<f64>,
-    /// Continue from `checkpoint.bin` in the output directory instead of starting at t = 0.
-    pub resume: bool,
-    /// Polled after each step: when it returns true the run writes a checkpoint
-    /// and stops with status "stopped: interrupted".
-    pub interrupted: Option<Box<dyn Fn() -> bool + Send + Sync>>,
-}
+pub use run::RunOptions;
 
 /// Runs a case with the BEM-MEL solver, writing into `out_dir` (which exists):
 /// `probes.csv` (t, eta in m per probe, one row per `output.interval`),
@@ -130,5 +111,5 @@ pub fn run_case(
     opts: &RunOptions,
     out_dir: &std::path::Path,
 ) -> Result<tank::output::Summary, BemError> {
-    solver::run(case, opts, out_dir)
+    run::run_case(case, opts, out_dir)
 }

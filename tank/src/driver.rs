@@ -56,6 +56,11 @@ pub trait Stepper {
     /// Restores the state [`Stepper::write_checkpoint`] wrote, into a solver set up
     /// from the same case.
     fn read_checkpoint(&mut self, d: &mut Decoder) -> Result<(), CheckpointError>;
+    /// Writes what a run stopped by a guard keeps of its last state (`status` is the
+    /// run's status line); by default nothing.
+    fn write_stop(&mut self, _dir: &Path, _status: &str) -> io::Result<()> {
+        Ok(())
+    }
     /// A remark on a completed run (said in parentheses after "completed").
     fn remark(&self) -> Option<String> {
         None
@@ -369,6 +374,7 @@ pub fn drive<S: Stepper>(
             Ok(()) => {}
             Err(StepError::Stop(why)) => {
                 status = Status::Stopped(why);
+                s.write_stop(dir, &status.to_string())?;
                 break;
             }
             Err(StepError::Fail(e)) => {
