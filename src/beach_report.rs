@@ -12,6 +12,8 @@ use anyhow::{Context, Result};
 use tank::math::Real;
 use tank::output::{write_atomic, Summary};
 
+use crate::cli::SolverChoice;
+
 /// The still-water shoreline of both cases (m from the left wall; d = 1 m).
 const SHORELINE_X: Real = 11.5 + 19.85;
 /// The laboratory's run-ups (H/d, R/d) of the breaking waves nearest H/d = 0.3, from
@@ -274,23 +276,15 @@ pub fn beach(
                     .load(&[format!("{key}={}", run.resolution)])
                     .with_context(|| format!("loading {}", source.display()))?;
                 eprintln!("{}: running into {}", run.slug, dir.display());
-                if run.solver == "bem" {
-                    let opts = bem::RunOptions {
-                        threads,
-                        ..Default::default()
-                    };
-                    match pool.install(|| bem::run_case(&case, &opts, &dir)) {
-                        Ok(s) => s,
-                        Err(_) => read_summary(&dir).context("the BEM run wrote no summary")?,
-                    }
-                } else {
-                    let opts = sph::run::RunOptions {
-                        threads,
-                        ..Default::default()
-                    };
-                    pool.install(|| sph::run::run_case(&case, &opts, &dir))
-                        .with_context(|| format!("running {}", run.slug))?
-                }
+                let solver = match run.solver {
+                    "bem" => SolverChoice::Bem,
+                    _ => SolverChoice::Sph,
+                };
+                let opts = tank::driver::RunOptions {
+                    threads,
+                    ..Default::default()
+                };
+                crate::dispatch::run_to_outcome(&case, solver, &opts, pool, &dir)?
             }
         };
         done.push((run, summary, dir));

@@ -60,6 +60,15 @@ impl SolverChoice {
             Self::Coupled => "coupled",
         }
     }
+
+    /// The solver as messages name it.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Sph => "SPH",
+            Self::Bem => "BEM",
+            Self::Coupled => "coupled BEM + SPH",
+        }
+    }
 }
 
 #[derive(Subcommand, Debug)]

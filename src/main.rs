@@ -17,6 +17,7 @@ mod beach_report;
 mod bundled;
 mod cli;
 mod compare;
+mod dispatch;
 mod packet_report;
 mod paper_report;
 mod plan;

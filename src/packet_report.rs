@@ -25,6 +25,7 @@ use tank::math::Real;
 use tank::metrics::{relative_error, Signal};
 use tank::output::{read_csv, write_atomic, Summary};
 
+use crate::cli::SolverChoice;
 use crate::plot::{line_figure, Series};
 
 /// The end of the comparison window, t sqrt(g/H) (the paper's Fig. 13: breaking after it).
@@ -98,34 +99,17 @@ fn run(
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     eprintln!("report packet: running {label} into {}", dir.display());
     let res = resolution.map(Real::from);
-    let summary = match solver {
-        "bem" => {
-            let opts = bem::RunOptions {
-                threads,
-                ..Default::default()
-            };
-            pool.install(|| bem::run_case(case, &opts, &dir))
-                .with_context(|| format!("BEM run of {}", case.name))?
-        }
-        "sph" => {
-            let opts = sph::run::RunOptions {
-                resolution: res,
-                threads,
-                ..Default::default()
-            };
-            pool.install(|| sph::run::run_case(case, &opts, &dir))
-                .with_context(|| format!("SPH run of {}", case.name))?
-        }
-        _ => {
-            let opts = coupling::RunOptions {
-                resolution: res,
-                threads,
-                ..Default::default()
-            };
-            pool.install(|| coupling::run_case(case, &opts, &dir))
-                .with_context(|| format!("coupled run of {}", case.name))?
-        }
+    let (choice, resolution) = match solver {
+        "bem" => (SolverChoice::Bem, None),
+        "sph" => (SolverChoice::Sph, res),
+        _ => (SolverChoice::Coupled, res),
     };
+    let opts = tank::driver::RunOptions {
+        resolution,
+        threads,
+        ..Default::default()
+    };
+    let summary = crate::dispatch::run_case(case, choice, &opts, pool, &dir)?;
     Ok(Run {
         label,
         dir,

@@ -92,63 +92,19 @@ pub fn run_controlled(
     };
     let flag = interrupt_flag();
     let interrupted = move || flag.load(Ordering::SeqCst);
-    let summary = match solver {
-        SolverChoice::Sph => {
-            let opts = sph::run::RunOptions {
-                threads,
-                vtk_every: ctl.vtk_every,
-                vtk_ghosts: ctl.vtk_ghosts,
-                checkpoint_every: ctl.checkpoint_every,
-                resume: ctl.resume,
-                interrupted: Some(Box::new(interrupted)),
-                progress: Some(progress),
-                ..Default::default()
-            };
-            let r = pool.install(|| sph::run::run_case(case, &opts, out));
-            bar.finish_and_clear();
-            r.with_context(|| format!("running {} with the SPH", case.name))?
-        }
-        SolverChoice::Bem => {
-            let opts = bem::RunOptions {
-                threads,
-                vtk_every: ctl.vtk_every,
-                checkpoint_every: ctl.checkpoint_every,
-                resume: ctl.resume,
-                interrupted: Some(Box::new(interrupted)),
-                progress: Some(progress),
-                ..Default::default()
-            };
-            let r = pool.install(|| bem::run_case(case, &opts, out));
-            bar.finish_and_clear();
-            r.with_context(|| {
-                format!(
-                    "running {} with the BEM (outputs up to the failure are in {})",
-                    case.name,
-                    out.display()
-                )
-            })?
-        }
-        SolverChoice::Coupled => {
-            let opts = coupling::RunOptions {
-                threads,
-                vtk_every: ctl.vtk_every,
-                checkpoint_every: ctl.checkpoint_every,
-                resume: ctl.resume,
-                interrupted: Some(Box::new(interrupted)),
-                progress: Some(progress),
-                ..Default::default()
-            };
-            let r = pool.install(|| coupling::run_case(case, &opts, out));
-            bar.finish_and_clear();
-            r.with_context(|| {
-                format!(
-                    "running {} coupled (BEM + SPH) (outputs up to the failure are in {})",
-                    case.name,
-                    out.display()
-                )
-            })?
-        }
+    let opts = tank::driver::RunOptions {
+        threads,
+        vtk_every: ctl.vtk_every,
+        vtk_ghosts: ctl.vtk_ghosts,
+        checkpoint_every: ctl.checkpoint_every,
+        resume: ctl.resume,
+        interrupted: Some(Box::new(interrupted)),
+        progress: Some(progress),
+        ..Default::default()
     };
+    let r = crate::dispatch::run_case(case, solver, &opts, pool, out);
+    bar.finish_and_clear();
+    let summary = r?;
     if ctl.verbose {
         outln!("{}", crate::report::closing_paragraph(&summary, out));
     }

@@ -12,6 +12,8 @@ use tank::case::Case;
 use tank::math::Real;
 use tank::output::{write_atomic, Summary};
 
+use crate::cli::SolverChoice;
+
 /// One extreme case as the report runs it.
 #[derive(Debug, Clone, Copy)]
 pub struct ExtremeRun {
@@ -163,31 +165,20 @@ pub fn run_all(runs: &Path, pool: &rayon::ThreadPool, threads: usize) -> Result<
         let text = toml::to_string(&case).context("writing the case as TOML")?;
         write_atomic(&dir.join("case.toml"), text.as_bytes())?;
         let start = Instant::now();
-        let summary = match run.solver {
-            "bem" => {
-                let opts = bem::RunOptions {
-                    threads,
-                    ..Default::default()
-                };
-                // A failure (singular system, crossed corner node) has written
-                // summary.json with "stopped: <error>": that is the outcome.
-                match pool.install(|| bem::run_case(&case, &opts, &dir)) {
-                    Ok(s) => s,
-                    Err(_) => read_summary(&dir)?,
-                }
-            }
-            _ => {
-                // Particle snapshots at 0, 1/4, 1/2, 3/4 and 1 of t_end, so that the
-                // particles' places can be checked against the walls.
-                let opts = sph::run::RunOptions {
-                    threads,
-                    vtk_every: Some(0.25 * case.output.t_end),
-                    ..Default::default()
-                };
-                pool.install(|| sph::run::run_case(&case, &opts, &dir))
-                    .with_context(|| format!("running {}", run.slug))?
-            }
+        let (solver, vtk_every) = match run.solver {
+            "bem" => (SolverChoice::Bem, None),
+            // Particle snapshots at 0, 1/4, 1/2, 3/4 and 1 of t_end, so that the
+            // particles' places can be checked against the walls.
+            _ => (SolverChoice::Sph, Some(0.25 * case.output.t_end)),
         };
+        let opts = tank::driver::RunOptions {
+            threads,
+            vtk_every,
+            ..Default::default()
+        };
+        // A failure (singular system, crossed corner node) has written summary.json
+        // with "stopped: <error>": that is the outcome.
+        let summary = crate::dispatch::run_to_outcome(&case, solver, &opts, pool, &dir)?;
         // The control is needed only where E - E0 - W went above zero.
         let above = summary
             .extra
@@ -246,12 +237,12 @@ fn still_control(
         std::fs::remove_dir_all(dir).with_context(|| format!("removing {}", dir.display()))?;
     }
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let opts = sph::run::RunOptions {
+    let opts = tank::driver::RunOptions {
         threads,
         ..Default::default()
     };
-    pool.install(|| sph::run::run_case(&still, &opts, dir))
-        .with_context(|| format!("running the still-water control of {}", case.name))?;
+    crate::dispatch::run_case(&still, SolverChoice::Sph, &opts, pool, dir)
+        .with_context(|| format!("the still-water control of {}", case.name))?;
     let (h, cols) = tank::output::read_csv(&dir.join("energy.csv"))?;
     let k = h
         .iter()
@@ -260,12 +251,6 @@ fn still_control(
     let e = &cols[k];
     let e0 = e.first().copied().unwrap_or(0.0);
     Ok(e.iter().map(|v| v - e0).fold(Real::NEG_INFINITY, Real::max))
-}
-
-fn read_summary(dir: &Path) -> Result<Summary> {
-    let p = dir.join("summary.json");
-    let text = std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))?;
-    serde_json::from_str(&text).with_context(|| format!("parsing {}", p.display()))
 }
 
 fn num(v: Option<Real>, digits: usize) -> String {

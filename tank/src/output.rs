@@ -326,6 +326,12 @@ impl Summary {
         Status::parse(&self.status)
     }
 
+    /// Reads `dir/summary.json`.
+    pub fn read(dir: &Path) -> io::Result<Self> {
+        let text = std::fs::read_to_string(dir.join("summary.json"))?;
+        serde_json::from_str(&text).map_err(io::Error::other)
+    }
+
     /// Writes `dir/summary.json` atomically.
     pub fn write(&self, dir: &Path) -> io::Result<()> {
         let text = serde_json::to_string_pretty(self).map_err(io::Error::other)?;
