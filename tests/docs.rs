@@ -54,6 +54,7 @@ resolution = 20
 dt = 0.001
 damping_length = 1.0
 damping_strength = 2.0
+damping_density = true
 domain_end = "off"
 [bem]
 fine_end = 5.0

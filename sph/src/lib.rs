@@ -31,4 +31,4 @@ pub mod probes;
 pub mod run;
 pub mod solver;
 
-pub use solver::{Damping, Solver, SphError, State};
+pub use solver::{Damping, Hydrostatic, Solver, SphError, State};

@@ -231,6 +231,9 @@ impl Stepper for SphRun {
                 domain.damping_strength.into(),
             );
             put(&mut extra, "damping_nu_max_per_s", d.nu_max.into());
+            if d.density.is_some() {
+                put(&mut extra, "damping_density", true.into());
+            }
         }
         if solver.paddle.is_some() {
             // The paddle's contact correction (sph::solver::ContactCorrection).

@@ -189,6 +189,13 @@ pub struct Solver {
 /// factor stays in (0, 1] for any nu dt. Applied to the state after the step, not in
 /// the stage rates, it leaves RK4 as it is and depends on x and dt only (a resumed
 /// run needs nothing more in the checkpoint).
+///
+/// With `sph.damping_density` the density relaxes by the same factor toward its
+/// hydrostatic value under the still level, rho_h = rho0 + rho0 g (-y)/c0^2:
+/// damping u and rho - rho_h at one rate keeps the zone's acoustic impedance that of
+/// the water (a plane sound wave meets no jump at any point of the ramp), so sound
+/// reaching the end decays on its way in and out instead of being reflected, where
+/// damping the velocity alone makes the zone look stiffer to it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Damping {
     /// Start x0 of the zone (m).
@@ -197,18 +204,44 @@ pub struct Damping {
     pub length: Real,
     /// Peak rate at the end wall (1/s): `damping_strength` times the wave's omega.
     pub nu_max: Real,
+    /// The hydrostatic density the zone relaxes toward (`sph.damping_density`), if it
+    /// damps the density too.
+    pub density: Option<Hydrostatic>,
+}
+
+/// The still water's hydrostatic density rho_h(y) = rho0 + rho0 g (-y)/c0^2 (kg/m^3)
+/// of the linear state equation, the still level at y = 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hydrostatic {
+    /// Reference density rho0 (kg/m^3).
+    pub rho0: Real,
+    /// g/c0^2 (1/m).
+    pub g_over_c0_squared: Real,
+}
+
+impl Hydrostatic {
+    /// rho_h at height y (m, 0 at the still level).
+    pub fn density(&self, y: Real) -> Real {
+        self.rho0 * (1.0 - self.g_over_c0_squared * y)
+    }
 }
 
 impl Damping {
-    /// The zone of a case's `[sph]`, None without `damping_length`.
-    pub fn from_case(case: &Case) -> Option<Self> {
+    /// The zone of a case's `[sph]` for the scheme's `params` (rho0, c0, g), None
+    /// without `damping_length`.
+    pub fn from_case(case: &Case, params: &SchemeParams) -> Option<Self> {
         let sp = case.sph.as_ref()?;
         let length = sp.damping_length?;
         let omega = case.characteristic_wave()?.2;
+        let density = sp.damping_density.unwrap_or(false).then(|| Hydrostatic {
+            rho0: params.rho0,
+            g_over_c0_squared: -params.gravity.y / (params.c0 * params.c0),
+        });
         Some(Self {
             start: case.tank.length - length,
             length,
             nu_max: sp.damping_strength() * omega,
+            density,
         })
     }
 
@@ -221,14 +254,23 @@ impl Damping {
         (-self.nu_max * s * s * dt).exp()
     }
 
-    /// Damps the velocities of the particles in the zone over a step dt; each
-    /// particle changes only itself, so the bits do not depend on the threads.
-    pub fn apply(&self, r: &[Vec2], u: &mut [Vec2], dt: Real) {
-        u.par_iter_mut().zip(r).for_each(|(u, r)| {
-            if r.x > self.start {
-                *u *= self.factor(r.x, dt);
-            }
-        });
+    /// Damps the velocities of the particles in the zone over a step dt, and their
+    /// densities toward rho_h if [`Damping::density`] is set; each particle changes
+    /// only itself, so the bits do not depend on the threads.
+    pub fn apply(&self, r: &[Vec2], u: &mut [Vec2], rho: &mut [Real], dt: Real) {
+        u.par_iter_mut()
+            .zip(rho.par_iter_mut())
+            .zip(r)
+            .for_each(|((u, rho), r)| {
+                if r.x > self.start {
+                    let f = self.factor(r.x, dt);
+                    *u *= f;
+                    if let Some(hs) = &self.density {
+                        let rho_h = hs.density(r.y);
+                        *rho = rho_h + (*rho - rho_h) * f;
+                    }
+                }
+            });
     }
 }
 
@@ -415,6 +457,7 @@ impl Solver {
         }
         let n = r.len();
         let state = State { r, u, rho };
+        let damping = Damping::from_case(case, &params);
         let mut s = Self {
             eval: Evaluator::new(params, kernel, ghosts),
             id: (0..n as u32).collect(),
@@ -442,7 +485,7 @@ impl Solver {
             last_power: None,
             last_step: 0.0,
             open_left: None,
-            damping: Damping::from_case(case),
+            damping,
             next_id: n as u32,
         };
         // Not a common mass m = rho0 dx^2 (docs/design.md section 7.1): with the hydrostatic
@@ -677,7 +720,7 @@ impl Solver {
         self.last_step = dt;
         self.steps += 1;
         if let Some(d) = self.damping {
-            d.apply(&self.state.r, &mut self.state.u, dt);
+            d.apply(&self.state.r, &mut self.state.u, &mut self.state.rho, dt);
         }
         self.correct_paddle_contact();
     }

@@ -7,7 +7,7 @@
 //! tank a wavelength shorter: a third of the zone run's cost).
 
 use sph::probes::ProbeField;
-use sph::Solver;
+use sph::{Damping, Hydrostatic, Solver};
 use tank::case::Case;
 use tank::math::{Real, PI};
 use tank::theory;
@@ -144,4 +144,162 @@ fn damping_zone_reflects_under_five_percent_at_kh_1() {
     }
     assert!(without.kr > 0.5, "without the zone K_r = {:.4}", without.kr);
     assert!(with.kr < 0.05, "with the zone K_r = {:.4}", with.kr);
+}
+
+/// The amplitude of the first vertical acoustic mode, cos(pi (y + H)/(2H)) (zero
+/// pressure at the still surface, zero gradient at the bottom), in the slab
+/// |x - xm| < dx: the least-squares fit of rho - rho_h over the particles there, over
+/// rho0.
+fn mode_amplitude(s: &Solver, hs: &Hydrostatic, h: Real, xm: Real) -> Real {
+    let (mut num, mut den) = (0.0, 0.0);
+    for (r, rho) in s.state.r.iter().zip(&s.state.rho) {
+        if (r.x - xm).abs() < s.dx {
+            let m = (0.5 * PI * (r.y + h) / h).cos();
+            num += (rho - hs.density(r.y)) * m;
+            den += m * m;
+        }
+    }
+    num / den / hs.rho0
+}
+
+/// The end of an acoustic test's tank: a bare wall, a zone damping the velocity
+/// only, or a zone damping the velocity and the density toward rho_h.
+#[derive(Clone, Copy, PartialEq, Debug)]
+enum End {
+    Wall,
+    VelocityZone,
+    AcousticZone,
+}
+
+/// What a pulse run records: c0 (m/s) and, per step, t and the mode amplitude over
+/// eps at each probe.
+struct Record {
+    c0: Real,
+    rows: Vec<(Real, Vec<Real>)>,
+}
+
+/// Still water 1 m deep at H/dx = 40 in a tank `length` long; at t = 0 the density
+/// gets a pulse eps rho0 exp(-(x/w)^2) cos(pi (y + H)/(2H)) at the wall x = 0, which
+/// by d'Alembert (the wall's image making the pulse even about x = 0) leaves as one
+/// pulse of amplitude eps/2 at the sound speed c0. Records the mode's amplitude at
+/// `probes` to t_end; the zone, if any, is [x0, length] at nu_max.
+fn pulse(length: Real, end: End, zone: (Real, Real), probes: &[Real], t_end: Real) -> Record {
+    let (h, res, w, eps) = (1.0, 40.0, 0.15, 1e-3);
+    let text = format!(
+        "[tank]\ndepth = {h}\nlength = {length}\n[sph]\nresolution = {res}\n[output]\nt_end = {t_end}\ninterval = {}\n",
+        t_end / 4.0
+    );
+    let c = Case::parse(&text, "test.toml", &[]).expect("parses");
+    c.validate("test.toml").expect("valid");
+    let mut s = Solver::from_case(&c).expect("scene");
+    let p = s.eval.params;
+    let hs = Hydrostatic {
+        rho0: p.rho0,
+        g_over_c0_squared: -p.gravity.y / (p.c0 * p.c0),
+    };
+    for (r, rho) in s.state.r.iter().zip(s.state.rho.iter_mut()) {
+        *rho += eps * p.rho0 * (-(r.x / w).powi(2)).exp() * (0.5 * PI * (r.y + h) / h).cos();
+    }
+    let (x0, nu_max) = zone;
+    s.damping = match end {
+        End::Wall => None,
+        _ => Some(Damping {
+            start: x0,
+            length: length - x0,
+            nu_max,
+            density: (end == End::AcousticZone).then_some(hs),
+        }),
+    };
+    let sample = |s: &Solver| -> Vec<Real> {
+        probes
+            .iter()
+            .map(|&x| mode_amplitude(s, &hs, h, x) / eps)
+            .collect()
+    };
+    let mut rows = vec![(0.0, sample(&s))];
+    while s.t < t_end {
+        s.step();
+        if let Err(e) = s.check() {
+            panic!("after step {}: {e}", s.steps);
+        }
+        rows.push((s.t, sample(&s)));
+    }
+    Record { c0: p.c0, rows }
+}
+
+/// A sound pulse meets the end of a tank 4 m long: a bare wall, a zone [1.5, 4] m
+/// that damps the velocity only, one that damps the density toward hydrostatic too.
+/// The reflection at x_m = 1 m is the record less that of a tank so long that nothing
+/// comes back from its end in the window: the two are bit-identical until the
+/// shorter tank's end is heard, so what is left is the reflected pulse alone, without
+/// the mode's dispersive tail. By d'Alembert the bare wall is a mirror: its
+/// reflection at x_m is the long tank's pulse at 2L - x_m, with the same dissipation
+/// on the way (within 10%). Damping u and rho - rho_h at one rate nu keeps the water's
+/// impedance in the zone: nothing is reflected at the ramp, and the pulse returns
+/// from the end wall attenuated by exp(-2 int nu dx/c0) = exp(-2 nu_max L_d/(3 c0))
+/// (within 25%); with the velocity alone it decays at nu/2 and the ramp reflects
+/// (at least twice as much comes back).
+#[test]
+fn acoustic_zone_absorbs_a_sound_pulse() {
+    let (xm, x0, length, nu_max) = (1.0, 1.5, 4.0, 40.0);
+    let mirror = 2.0 * length - xm;
+    // c0 = 10 sqrt(g H) of the case (checked against the run's below); the window
+    // ends before the pulse, back off the left wall, reaches x_m a second time.
+    let c0 = 10.0 * 9.81_f64.sqrt();
+    let t_end = (2.0 * length + xm - 0.6) / c0;
+    let run = |l: Real, end: End, probes: &[Real]| pulse(l, end, (x0, nu_max), probes, t_end);
+    // The long tank's end is heard at the mirror point only after t_end.
+    let long_length = 0.5 * (c0 * t_end + mirror) + 0.5;
+    let (long, (wall, (vel, ac))) = rayon::join(
+        || run(long_length, End::Wall, &[xm, mirror]),
+        || {
+            rayon::join(
+                || run(length, End::Wall, &[xm]),
+                || {
+                    rayon::join(
+                        || run(length, End::VelocityZone, &[xm]),
+                        || run(length, End::AcousticZone, &[xm]),
+                    )
+                },
+            )
+        },
+    );
+    assert!((long.c0 - c0).abs() < 1e-12 * c0, "c0 = {}", long.c0);
+    let peak = |rec: &Record, k: usize, before: Real| {
+        rec.rows
+            .iter()
+            .filter(|(t, _)| *t < before)
+            .map(|(_, a)| a[k].abs())
+            .fold(0.0, Real::max)
+    };
+    // The incident pulse at x_m: d'Alembert's eps/2, less the scheme's dissipation
+    // and the mode's dispersion over 1 m; the free pulse at the mirror point.
+    let incident = peak(&long, 0, (xm + 0.6) / c0);
+    let free = peak(&long, 1, t_end + 1.0);
+    let reflected = |rec: &Record| {
+        rec.rows
+            .iter()
+            .zip(&long.rows)
+            .map(|((_, a), (_, b))| (a[0] - b[0]).abs())
+            .fold(0.0, Real::max)
+    };
+    let (kw, kv, ka) = (reflected(&wall), reflected(&vel), reflected(&ac));
+    let predicted = (-2.0 * nu_max * (length - x0) / (3.0 * c0)).exp();
+    eprintln!(
+        "sound pulse, H/dx = 40: incident {incident:.4} at x_m (d'Alembert 0.5), {free:.4} free at 2L - x_m; \
+         reflected off the wall {kw:.4}, velocity zone {kv:.4} ({:.4} of the wall's), \
+         acoustic zone {ka:.4} ({:.4}; exp(-2 nu_max L_d/(3 c0)) = {predicted:.4})",
+        kv / kw,
+        ka / kw
+    );
+    assert!(
+        (kw / free - 1.0).abs() < 0.1,
+        "wall {kw}, free pulse {free}"
+    );
+    assert!(
+        (ka / kw / predicted - 1.0).abs() < 0.25,
+        "acoustic zone {:.4} of the wall's, predicted {predicted:.4}",
+        ka / kw
+    );
+    assert!(kv > 2.0 * ka, "velocity only {kv}, acoustic {ka}");
 }

@@ -498,6 +498,10 @@ pub struct SphParams {
     /// omega (1 if omitted).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping_strength: Option<Real>,
+    /// Whether the damping zone also relaxes the density toward its hydrostatic value
+    /// at the same rate (false if omitted), so that it absorbs sound as well as waves.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping_density: Option<bool>,
     /// Where the SPH's domain ends (m), or "off" for the whole tank; if omitted, a
     /// damping zone past the wave front's reach at t_end (see [`crate::domain`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -1335,6 +1339,14 @@ impl Case {
                     ));
                 }
             }
+            if s.damping_density == Some(true) && s.damping_length.is_none() {
+                return Err(CaseError::Invalid {
+                    file: file.to_owned(),
+                    field: "sph.damping_density".into(),
+                    value: "true".into(),
+                    reason: "there is no damping zone: set sph.damping_length".into(),
+                });
+            }
             crate::domain::validate(self, file)?;
             let limit = sph_time_step_limit(s, h, t.gravity);
             let dt = self.sph_dt().unwrap_or(Real::NAN);
@@ -1984,6 +1996,11 @@ interval = 0.1
             (
                 "damping_strength = 2.0",
                 "sph.damping_strength",
+                "no damping zone",
+            ),
+            (
+                "damping_density = true",
+                "sph.damping_density",
                 "no damping zone",
             ),
         ] {
