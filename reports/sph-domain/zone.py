@@ -25,6 +25,8 @@ PAIRS = [
     (20, "zone: trimmed vs whole", "tz_20", "wz_20"),
     (20, "zone vs no zone (whole)", "wz_20", "whole_20"),
     (20, "zone: whole dt x 0.986 vs whole", "wzdt_20", "wz_20"),
+    (20, "velocity-only zone: whole L = 30 m vs whole", "wzv30_20", "wzv_20"),
+    (20, "velocity-only zone vs no zone (whole)", "wzv_20", "whole_20"),
     (40, "zone: whole L = 30 m vs whole", "wz30_40", "wz_40"),
     (40, "zone: trimmed vs whole", "tz_40", "wz_40"),
 ]

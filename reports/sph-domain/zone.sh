@@ -2,7 +2,8 @@
 # The acoustic zone's runs in reports/sph-domain: DW_01's SPH at H/dx = 20 with a zone
 # over the last 4 m (4 H) damping velocity and density (sph.damping_density) at strength
 # 6, on the whole tank (23.9 m and 30 m long), trimmed ("auto": the same zone past the
-# front's reach), with a 1.4% shorter time step, and the still water; one thread each,
+# front's reach), with a 1.4% shorter time step, the still water, and the same zone
+# damping the velocity only (23.9 and 30 m); one thread each,
 # two at a time, nice 10. The runs without the zone (whole_20, whole30_20,
 # still_whole_20) are diagnose.sh's. A run whose summary.json exists is kept.
 # Then: zone.py RUNS_DIR BEM_DIR.
@@ -17,4 +18,6 @@ wz30_20 20 --set sph.domain_end=off --set tank.length=30 $zone
 tz_20 20 --set sph.domain_end=auto $zone
 still_wz_20 20 --set sph.domain_end=off --set wavemaker.flap.stroke=0 $zone
 wzdt_20 20 --set sph.domain_end=off --set sph.cfl=3.45 $zone
+wzv_20 20 --set sph.domain_end=off --set sph.damping_length=4 --set sph.damping_strength=6
+wzv30_20 20 --set sph.domain_end=off --set tank.length=30 --set sph.damping_length=4 --set sph.damping_strength=6
 L
