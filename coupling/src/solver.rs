@@ -145,6 +145,9 @@ pub struct Coupled {
     /// x_c, rho0, c0 and g (for the buffer's flow, and the mass bookkeeping's rho0).
     flow_constants: FlowConstants,
     depth: Real,
+    /// The bottom profile (global x) if it is not flat; the coupling zone itself is
+    /// over its flat part (`tank::Case::validate`).
+    bottom: Option<tank::beach::Profile>,
 }
 
 /// The inflow/outflow buffer left of x_c (local x in [-width, 0)).
@@ -246,6 +249,9 @@ pub fn bem_case(case: &Case, c: &CouplingSpec) -> Case {
     let mut b = case.clone();
     let len = c.bem_domain_length();
     b.tank.length = len;
+    if let Some(bottom) = b.tank.bottom.take() {
+        b.tank.bottom = Some(cut_bottom(&bottom, 0.0, len));
+    }
     b.bem = Some(c.bem_params(b.bem.clone().unwrap_or_default()));
     b.output.probes.retain(|p| p.x < len);
     b.coupling = None;
@@ -260,6 +266,9 @@ pub fn sph_case(case: &Case, c: &CouplingSpec) -> Case {
     let mut s = case.clone();
     let h = case.depth();
     s.tank.length = case.tank.length - c.x_c;
+    if let Some(bottom) = s.tank.bottom.take() {
+        s.tank.bottom = Some(cut_bottom(&bottom, c.x_c, case.tank.length));
+    }
     s.wavemaker = match c.boundary {
         CouplingBoundary::Wall => Some(WavemakerSpec::Piston(PistonSpec {
             stroke: 2.0 * c.max_travel(h),
@@ -284,6 +293,21 @@ pub fn sph_case(case: &Case, c: &CouplingSpec) -> Case {
     s
 }
 
+/// The bottom profile's part over [x0, x1], in x - x0: its points strictly inside,
+/// with the profile's heights at both ends.
+fn cut_bottom(bottom: &[[Real; 2]], x0: Real, x1: Real) -> Vec<[Real; 2]> {
+    let p = tank::beach::Profile::from_pairs(bottom);
+    let mut cut = vec![[0.0, p.z(x0)]];
+    cut.extend(
+        bottom
+            .iter()
+            .filter(|q| q[0] > x0 && q[0] < x1)
+            .map(|q| [q[0] - x0, q[1]]),
+    );
+    cut.push([x1 - x0, p.z(x1)]);
+    cut
+}
+
 impl Coupled {
     /// Sets up both solvers from a case with a `[coupling]` table; `sph_resolution`
     /// (H/dx) and `bem_resolution` (nodes per wavelength) override the case's.
@@ -302,12 +326,22 @@ impl Coupled {
                 "a coupled tank needs a wave maker to drive the BEM".into(),
             ));
         }
-        if case.tank.has_slope() {
+        if case.tank.has_slope() && spec.boundary != CouplingBoundary::Buffer {
             return Err(CouplingError::Case(
-                "tank.bottom: the coupled tank is built for a flat bottom only; run a sloping \
-                 bottom with the SPH or the BEM alone"
+                "coupling.boundary: over a sloping bottom the coupled tank takes the BEM's flow \
+                 through the buffer (coupling.boundary = \"buffer\")"
                     .into(),
             ));
+        }
+        if case.tank.has_slope() {
+            let zone_end = spec.x_c + spec.overlap + spec.sample_dx(case.depth());
+            if zone_end > case.tank.flat_end() {
+                return Err(CouplingError::Case(format!(
+                    "coupling.x_c = {} m: the coupling zone must end (at {zone_end} m) over the flat bottom, which ends at {} m",
+                    spec.x_c,
+                    case.tank.flat_end()
+                )));
+            }
         }
         let (h, g) = (case.depth(), case.gravity());
         let mut scase = sph_case(case, &spec);
@@ -445,6 +479,7 @@ impl Coupled {
                 g,
             },
             depth: h,
+            bottom: case.tank.has_slope().then(|| case.tank.profile()),
         };
         let s0 = c.sample(c.column_eta(), !asleep);
         c.window.b = s0;
@@ -1109,11 +1144,27 @@ impl Coupled {
     /// wall to 3h left of the end wall (trapezoid, spacing dx/2), the strips at both
     /// walls at the elevation measured 3h from them, and between x_c and the wall
     /// (either side) the same elevation.
+    ///
+    /// Over a sloping bottom, the water column at x is from the local bottom up to
+    /// the surface, none where the SPH finds no water (the dry beach).
     pub fn area(&self, field: &ProbeField<'_>) -> Real {
         let h = self.depth;
         let d = self.sph.eval.kernel.support;
         let a = self.track.at(self.sph.t).0 + d; // local x
         let b = self.sph.length - d;
+        if let Some(p) = &self.bottom {
+            let column = |x: Real| {
+                let z = p.z(self.spec.x_c + x);
+                field.elevation(x).map_or(0.0, |e| (e - z).max(0.0))
+            };
+            let n = ((b - a) / (0.5 * self.sph.dx)).ceil().max(1.0) as usize;
+            let step = (b - a) / n as Real;
+            let mut s = 0.5 * (column(a) + column(b));
+            for i in 1..n {
+                s += column(a + i as Real * step);
+            }
+            return s * step + a * column(a) + d * column(b);
+        }
         let eta = |x: Real| field.elevation(x).unwrap_or(0.0);
         let n = ((b - a) / (0.5 * self.sph.dx)).ceil().max(1.0) as usize;
         let step = (b - a) / n as Real;

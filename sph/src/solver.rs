@@ -510,7 +510,12 @@ impl Solver {
         s.add_particles(&r, &u, &rho);
         let layers = (s.eval.kernel.support / dx).ceil() as usize;
         let x_left = -((nb + layers) as Real) * dx;
-        s.eval.ghosts = open_tank_ghosts(x_left, s.length, h, s.freeboard, dx, layers);
+        s.eval.ghosts = if c.tank.has_slope() {
+            let profile = c.tank.profile();
+            open_profile_tank_ghosts(&profile, x_left, s.length, h, s.freeboard, dx, layers)
+        } else {
+            open_tank_ghosts(x_left, s.length, h, s.freeboard, dx, layers)
+        };
         s.open_left = Some(-(nb as Real) * dx);
         s.potential_ref = s.potential_raw();
         Ok(s)
@@ -1204,7 +1209,25 @@ pub fn profile_tank_ghosts(
             g.add_corner(bottom, foot, out_left, down, dx, layers);
         }
     }
-    let mut points = vec![Vec2::new(x_start, -depth)];
+    add_profile_and_end_wall(&mut g, bottom, profile, x_start, length, top, dx, layers);
+    (g, paddle)
+}
+
+/// The bottom profile from `x_start` (on its first, flat segment) as one polyline of
+/// the body `bottom`, with the end wall above the profile's end up to `top` (if it
+/// ends below it), laid by [`GhostLayer::add_polyline`].
+#[allow(clippy::too_many_arguments)]
+fn add_profile_and_end_wall(
+    g: &mut GhostLayer,
+    bottom: u16,
+    profile: &tank::beach::Profile,
+    x_start: Real,
+    length: Real,
+    top: Real,
+    dx: Real,
+    layers: usize,
+) {
+    let mut points = vec![Vec2::new(x_start, profile.points[0].y)];
     points.extend_from_slice(&profile.points[1..]);
     let mut bodies = vec![bottom; points.len() - 1];
     let z_end = profile.z(length);
@@ -1214,7 +1237,26 @@ pub fn profile_tank_ghosts(
         bodies.push(right);
     }
     g.add_polyline(&bodies, &points, dx, layers);
-    (g, paddle)
+}
+
+/// The ghosts of a tank open at the left over a sloping bottom: the profile from
+/// `x_left` (under an inflow/outflow buffer, on the profile's first, flat segment)
+/// to the end wall, and the end wall above the profile's end.
+pub fn open_profile_tank_ghosts(
+    profile: &tank::beach::Profile,
+    x_left: Real,
+    length: Real,
+    depth: Real,
+    freeboard: Real,
+    dx: Real,
+    layers: usize,
+) -> GhostLayer {
+    let mut g = GhostLayer::default();
+    let top = (((depth + freeboard) / dx).round()) * dx - depth;
+    let bottom = g.add_body("bottom", BodyMotion::Fixed);
+    add_profile_and_end_wall(&mut g, bottom, profile, x_left, length, top, dx, layers);
+    g.min_mls_fill = 0.5;
+    g
 }
 
 /// The bottom from `x_left` to L, then the end wall up to `top` and its corner.

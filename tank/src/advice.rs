@@ -72,6 +72,7 @@ pub const WARNING_CODES: &[&str] = &[
     "no-sph-parameters",
     "short-overlap",
     "breaking-outside-sph",
+    "coupling-zone-upstream",
 ];
 
 /// Which solver the case is to be run with.
@@ -1257,6 +1258,25 @@ fn coupling_warnings(case: &Case, wave: Option<&WaveQuantities>, out: &mut Vec<W
             });
         }
     }
+    if let Some(x) = coupling_x_c_downstream(case) {
+        if x - c.x_c > c.overlap {
+            out.push(Warning {
+                code: "coupling-zone-upstream",
+                message: format!(
+                    "the coupling zone ends at x_c + overlap + sample_dx = {} m, {} m upstream of the end of the flat bottom at {} m: the SPH takes {} m of flat bottom the BEM could carry",
+                    num(c.x_c + c.overlap + c.sample_dx(h)),
+                    num(x - c.x_c),
+                    num(case.tank.flat_end()),
+                    num(x - c.x_c)
+                ),
+                reason: "over a sloping bottom the coupling zone must lie over the flat part, and the SPH domain from x_c to the shoreline is smallest with the zone ending at the toe: the BEM carries the wave there exactly and cheaply (the paper recommends the coupling for efficiency)".into(),
+                fix: format!(
+                    "coupling.x_c = {} (a whole number of dx, the largest with the zone over the flat bottom)",
+                    crate::math::show(x)
+                ),
+            });
+        }
+    }
     if let Some(WavemakerSpec::Packet(p)) = &case.wavemaker {
         let (lo, hi) = (c.x_c + c.overlap, case.tank.length);
         let xb = p.expected_break_x();
@@ -1302,6 +1322,22 @@ fn coupling_warnings(case: &Case, wave: Option<&WaveQuantities>, out: &mut Vec<W
             });
         }
     }
+}
+
+/// Over a sloping bottom, the largest x_c (m, a whole number of the SPH's dx) whose
+/// coupling zone, up to x_c + overlap + sample_dx, still ends over the flat part of
+/// the bottom (`Case::validate`'s rule): where the SPH's domain is smallest. None on
+/// a flat bottom or without `[coupling]` and `[sph]`.
+pub fn coupling_x_c_downstream(case: &Case) -> Option<Real> {
+    let (c, s) = (case.coupling.as_ref()?, case.sph.as_ref()?);
+    if !case.tank.has_slope() {
+        return None;
+    }
+    let h = case.depth();
+    let room = case.tank.flat_end() - c.overlap - c.sample_dx(h);
+    // n h / (H/dx) rather than n dx: the shortest decimal of a whole number of dx.
+    let n = (room / s.dx(h) + 1e-9).floor();
+    Some(n * h / s.resolution)
 }
 
 /// The shortest overlap zone, in wavelengths, before `short-overlap` warns.
@@ -1637,6 +1673,38 @@ mod tests {
         let c = Case::parse(&text, "coupled.toml", &[]).expect("parses");
         c.validate("coupled.toml").expect("valid");
         c
+    }
+
+    /// Over a 1:20 slope from x = 11 m: the largest x_c whose coupling zone (overlap 2 m,
+    /// sample_dx H/20) ends over the flat bottom is 8.95 m at H/dx = 20; an x_c more than
+    /// the overlap upstream of it warns, and its fix is a valid case that does not.
+    #[test]
+    fn coupling_zone_upstream_over_a_slope() {
+        let case = |x_c: &str| {
+            let text = format!(
+                "[tank]\ndepth = 1.0\nlength = 18.0\nbottom = [[0.0, -1.0], [11.0, -1.0], [18.0, -0.65]]\n\
+                 [wavemaker.solitary]\nheight = 0.2\n[sph]\nresolution = 20\n\
+                 [coupling]\nx_c = {x_c}\noverlap = 2.0\nbeach_length = 4.0\nboundary = \"buffer\"\n\
+                 [output]\nt_end = 1.0\ninterval = 0.1\n"
+            );
+            let c = Case::parse(&text, "slope.toml", &[]).expect("parses");
+            c.validate("slope.toml").expect("valid");
+            c
+        };
+        let far = case("4.0");
+        assert_eq!(coupling_x_c_downstream(&far), Some(8.95));
+        let a = advise(&far, Solver::Coupled, None);
+        let w = a
+            .warnings
+            .iter()
+            .find(|w| w.code == "coupling-zone-upstream")
+            .expect("warns");
+        assert!(w.fix.starts_with("coupling.x_c = 8.95 "), "{}", w.fix);
+        let near = case("8.95");
+        assert!(!advise(&near, Solver::Coupled, None).has("coupling-zone-upstream"));
+        assert!(!advise(&case("7.0"), Solver::Coupled, None).has("coupling-zone-upstream"));
+        let flat = coupled_packet(4.0, 6.1);
+        assert_eq!(coupling_x_c_downstream(&flat), None);
     }
 
     #[test]

@@ -220,6 +220,23 @@ impl TankSpec {
     pub fn has_slope(&self) -> bool {
         self.bottom.is_some() && !self.profile().is_flat()
     }
+    /// Where the bottom first leaves z = -depth (m), going from the paddle: the end of
+    /// the flat part (the toe of a beach); the tank's length if the bottom is flat.
+    pub fn flat_end(&self) -> Real {
+        let p = self.profile().points;
+        p.windows(2)
+            .find(|w| w[1].y != -self.depth)
+            .map_or(self.length, |w| w[0].x)
+    }
+    /// The highest point (m) of the bottom over [0, x].
+    pub fn highest_bottom_until(&self, x: Real) -> Real {
+        let p = self.profile();
+        p.points
+            .iter()
+            .filter(|q| q.x < x)
+            .map(|q| q.y)
+            .fold(p.z(x), Real::max)
+    }
 }
 
 /// The kind of paddle.
@@ -1650,6 +1667,68 @@ impl Case {
         Ok(())
     }
 
+    /// A coupled tank over a bathymetry (docs/design.md section 9.1): the BEM over
+    /// [0, its domain's end] (`coupling.bem_length`) at least 0.05 tank.depth deep,
+    /// as the BEM alone; the coupling zone, from the buffer through the overlap and
+    /// the BEM's sampled columns one `coupling.sample_dx` beyond it, over the flat
+    /// part of the bottom (the buffer's columns, its inflow bands and the sampled
+    /// flow are laid over the full depth); the buffer, not the moving wall (whose
+    /// piston ghosts are those of a flat tank). The SPH runs from x_c to the end
+    /// wall, so it holds the shoreline wherever the beach emerges.
+    fn validate_coupling_bottom(&self, c: &CouplingSpec, file: &str) -> Result<(), CaseError> {
+        let t = &self.tank;
+        if !t.has_slope() {
+            return Ok(());
+        }
+        let bad = |field: &str, value: Real, reason: String| CaseError::Invalid {
+            file: file.to_owned(),
+            field: field.to_owned(),
+            value: crate::math::show(value),
+            reason,
+        };
+        let h = t.depth;
+        if c.boundary != CouplingBoundary::Buffer {
+            return Err(CaseError::Invalid {
+                file: file.to_owned(),
+                field: "coupling.boundary".into(),
+                value: "\"wall\"".into(),
+                reason: "over a sloping bottom the coupled tank takes the BEM's flow through the buffer: set coupling.boundary = \"buffer\"".into(),
+            });
+        }
+        let toe = t.flat_end();
+        let zone_end = c.x_c + c.overlap + c.sample_dx(h);
+        if zone_end > toe + 1e-9 * toe {
+            return Err(bad(
+                "coupling.x_c",
+                c.x_c,
+                format!(
+                    "the coupling zone, x_c + overlap + sample_dx = {} m, must end over the flat bottom, which ends at x = {} m (tank.bottom): move x_c upstream or shorten the overlap",
+                    crate::math::show(zone_end),
+                    crate::math::show(toe)
+                ),
+            ));
+        }
+        let len = c.bem_domain_length().min(t.length);
+        let top = t.highest_bottom_until(len);
+        if top > -0.05 * h {
+            let (field, value) = match c.bem_length {
+                Some(l) => ("coupling.bem_length", l),
+                None => ("coupling.beach_length", c.beach_length),
+            };
+            return Err(bad(
+                field,
+                value,
+                format!(
+                    "the coupled run's BEM, from the paddle to {} m, would reach a bottom at z = {} m: it needs water at least 0.05 tank.depth deep over its whole domain, beach included (end it where the bottom is deeper than {} m)",
+                    crate::math::show(len),
+                    crate::math::show(top),
+                    crate::math::show(-0.05 * h)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// `[tank] bottom`: from (0, -depth), flat under the wave maker, x strictly
     /// increasing to the end wall, never below -depth nor above the walls, no segment
     /// steeper than 45 degrees (the ghosts' mirror across a segment and the wedges at
@@ -1740,21 +1819,18 @@ impl Case {
                 ));
             }
         }
-        // A case with [bem] says it can run with the BEM, whose boundary is closed under water.
+        // A case with [bem] says it can run with the BEM, whose boundary is closed under
+        // water; a coupled case, that its BEM can run over the BEM's own domain.
         let highest = b.iter().map(|p| p[1]).fold(Real::NEG_INFINITY, Real::max);
-        if self.bem.is_some() && highest > -0.05 * h {
+        if self.bem.is_some() && self.coupling.is_none() && highest > -0.05 * h {
             return Err(bad(
                 "tank.bottom".into(),
                 highest,
                 "with [bem], the bottom must stay 0.05 tank.depth under the still water level (the BEM has no shoreline; a beach that emerges is for the SPH)".into(),
             ));
         }
-        if self.coupling.is_some() && b.iter().any(|p| p[1] != -h) {
-            return Err(bad(
-                "tank.bottom".into(),
-                highest,
-                "the coupled tank ([coupling]) is built for a flat bottom only".into(),
-            ));
+        if let Some(c) = &self.coupling {
+            self.validate_coupling_bottom(c, file)?;
         }
         let last = b[b.len() - 1][0];
         if (last - t.length).abs() > 1e-9 * t.length {
@@ -2156,6 +2232,46 @@ interval = 0.1
             .expect("coupling")
             .bem_params(c.bem.clone().expect("bem"));
         assert_eq!((p.breaker_slope, p.beach_length), (0.6, 4.0));
+    }
+
+    /// A coupled tank over a slope (1:20 from x = 11 m): accepted with the buffer and the
+    /// coupling zone over the flat bottom; refused, naming the key, with the wall, with
+    /// the zone running onto the slope, and with the BEM's domain reaching water
+    /// shallower than 0.05 d.
+    #[test]
+    fn coupling_over_a_slope_is_checked() {
+        let text = "[tank]\ndepth = 1.0\nlength = 22.0\n\
+             bottom = [[0.0, -1.0], [11.0, -1.0], [21.0, -0.5], [22.0, -0.5]]\n\
+             [wavemaker.solitary]\nheight = 0.2\n[sph]\nresolution = 20\n[bem]\n\
+             [coupling]\nx_c = 8.0\noverlap = 2.0\nbeach_length = 4.0\nboundary = \"buffer\"\n\
+             [output]\nt_end = 1.0\ninterval = 0.1\n";
+        let check = |set: &[&str]| {
+            let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+            Case::parse(text, "slope.toml", &set)
+                .expect("parses")
+                .validate("slope.toml")
+        };
+        check(&[]).expect("valid over the flat part");
+        check(&["coupling.x_c=8.95"]).expect("the zone ending at the toe");
+        for (set, key) in [
+            (vec!["coupling.boundary=\"wall\""], "coupling.boundary"),
+            (vec!["coupling.x_c=9.0"], "coupling.x_c"),
+            (vec!["coupling.overlap=3.0"], "coupling.x_c"),
+            (
+                vec!["tank.bottom=[[0.0, -1.0], [11.0, -1.0], [21.0, 0.0], [22.0, 0.0]]", "coupling.beach_length=11.5"],
+                "coupling.beach_length",
+            ),
+            (
+                vec!["tank.bottom=[[0.0, -1.0], [11.0, -1.0], [21.0, 0.0], [22.0, 0.0]]", "coupling.bem_length=21.0"],
+                "coupling.bem_length",
+            ),
+        ] {
+            let e = check(&set).expect_err("refused");
+            assert!(e.to_string().contains(key), "{set:?}: {e}");
+        }
+        // A beach that emerges: the coupled run's BEM ends at 14 m over 0.7 d of water.
+        let emerging = ["tank.bottom=[[0.0, -1.0], [11.0, -1.0], [21.0, 0.0], [22.0, 0.0]]"];
+        check(&emerging).expect("the coupled run's BEM stays in deep water");
     }
 
     #[test]
