@@ -2258,11 +2258,17 @@ interval = 0.1
             (vec!["coupling.x_c=9.0"], "coupling.x_c"),
             (vec!["coupling.overlap=3.0"], "coupling.x_c"),
             (
-                vec!["tank.bottom=[[0.0, -1.0], [11.0, -1.0], [21.0, 0.0], [22.0, 0.0]]", "coupling.beach_length=11.5"],
+                vec![
+                    "tank.bottom=[[0.0, -1.0], [11.0, -1.0], [21.0, 0.0], [22.0, 0.0]]",
+                    "coupling.beach_length=11.5",
+                ],
                 "coupling.beach_length",
             ),
             (
-                vec!["tank.bottom=[[0.0, -1.0], [11.0, -1.0], [21.0, 0.0], [22.0, 0.0]]", "coupling.bem_length=21.0"],
+                vec![
+                    "tank.bottom=[[0.0, -1.0], [11.0, -1.0], [21.0, 0.0], [22.0, 0.0]]",
+                    "coupling.bem_length=21.0",
+                ],
                 "coupling.bem_length",
             ),
         ] {
