@@ -658,6 +658,14 @@ fn warnings_are_complete() {
                    resolution = 25\n[bem]\n[coupling]\nx_c = 11.5\noverlap = 0.5\n\
                    beach_length = 5.0\n[output]\nt_end = 19.157\ninterval = 0.03\n";
     cases.push(Case::parse(coupled, "coupled.toml", &[]).expect("coupled case"));
+    // A coupled tank over a slope from 11 m whose coupling zone ends at 6.05 m, 4.95 m
+    // short of the toe: coupling-zone-upstream.
+    let slope = "[tank]\ndepth = 1.0\nlength = 18.0\n\
+                 bottom = [[0.0, -1.0], [11.0, -1.0], [18.0, -0.65]]\n\
+                 [wavemaker.solitary]\nheight = 0.2\n[sph]\nresolution = 20\n\
+                 [coupling]\nx_c = 4.0\noverlap = 2.0\nbeach_length = 4.0\n\
+                 boundary = \"buffer\"\n[output]\nt_end = 1.0\ninterval = 0.1\n";
+    cases.push(Case::parse(slope, "slope.toml", &[]).expect("coupled slope case"));
     let mut seen = std::collections::BTreeSet::new();
     for case in &cases {
         for solver in [Solver::Sph, Solver::Bem, Solver::Coupled] {
