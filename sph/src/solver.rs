@@ -334,12 +334,15 @@ impl Solver {
                 let x = (i as Real + 0.5) * dx;
                 let top = solitary.as_ref().map_or(0.0, |w| w.eta(x, 0.0));
                 let bottom = profile.as_ref().map_or(-h_w, |b| b.z(x));
-                // Water shallower than dx (the shoreline's edge) gets no particle: one
-                // there would sit nearer the bottom than its own mirror ghost's spacing.
-                if top - bottom < dx {
+                // Every column gets its depth in particles to the nearest whole one, at
+                // the shoreline too: the water's edge ends where the depth is dx/2, each
+                // column's volume within half a particle of the still water's. An edge
+                // cut off at a depth of dx instead is a step one particle high, whose
+                // own pressure pushes it up the dry beach.
+                let n = ((top - bottom) / dx).round();
+                if n < 1.0 {
                     continue;
                 }
-                let n = ((top - bottom) / dx).round();
                 let dy = (top - bottom) / n;
                 for j in 0..n as usize {
                     r.push(Vec2::new(x, bottom + (j as Real + 0.5) * dy));

@@ -65,57 +65,111 @@ fn ghosts_fill_the_kernel_along_the_slope() {
     assert!(worst.0.abs() < 0.01, "{worst:?}");
 }
 
-/// Two seconds of still water on the beach: no guard stops it, the particles where
-/// the water is deeper than 3 dx stay at rest within 1% of c0 (measured 0.62%; the
-/// flat tank of the same size and d/dx reaches 0.35%; a lattice left dx/2 short of the
-/// slope, the ghosts' gap, reaches 3.3% at d/dx = 25), and the pressure below the surface layer is hydrostatic within
-/// 3% of rho g d on average. The thin edge at the shoreline (one or two particles
-/// deep) is not at rest: its particles jiggle at up to 1.5% of c0 at d/dx = 12
-/// (measured), bounded here at 3%.
-#[test]
-fn still_water_stays_still_on_the_beach() {
-    let case = beach_case(12.0);
-    let mut s = Solver::from_case(&case).expect("set-up");
-    let c0 = s.eval.params.c0;
+/// What still water did over a run: the largest speeds (m/s) where the water column
+/// is at most 3 dx deep (the shoreline's edge; none in a flat tank) and deeper, and the
+/// pressure's mean departure from rho g (0 - y) at the end (Pa) over the particles of
+/// that edge, over those within 3 dx of the surface where the column is deeper, and
+/// over the rest.
+struct Stillness {
+    edge: Real,
+    deep: Real,
+    at: Vec2,
+    edge_p: Real,
+    top_p: Real,
+    deep_p: Real,
+}
+
+fn still_water(case: &Case, t_end: Real) -> Stillness {
+    let mut s = Solver::from_case(case).expect("set-up");
     let profile = case.tank.profile();
-    let mut vmax: Real = 0.0;
-    let mut vdeep: Real = 0.0;
-    let mut at = Vec2::zeros();
-    while s.t < 2.0 {
+    let dx = s.dx;
+    let in_edge = |r: &Vec2| -profile.z(r.x) <= 3.0 * dx;
+    let (mut edge, mut deep, mut at): (Real, Real, Vec2) = (0.0, 0.0, Vec2::zeros());
+    while s.t < t_end {
         s.step();
         s.check().expect("no guard stops still water");
         for (u, r) in s.state.u.iter().zip(&s.state.r) {
-            if -profile.z(r.x) > 3.0 * s.dx {
-                vdeep = vdeep.max(u.norm());
-            }
-            if u.norm() > vmax {
-                vmax = u.norm();
+            if !in_edge(r) {
+                deep = deep.max(u.norm());
+            } else if u.norm() > edge {
+                edge = u.norm();
                 at = *r;
             }
         }
     }
     let (rho0, g) = (case.tank.density, case.gravity());
     let params = s.eval.params;
-    let (mut err, mut n) = (0.0, 0);
+    let mut sums = [(0.0, 0); 3];
     for (r, &rho) in s.state.r.iter().zip(&s.state.rho) {
-        if r.y < -3.0 * s.dx {
-            err += (params.pressure(rho) - rho0 * g * (-r.y)).abs();
-            n += 1;
-        }
+        let e = (params.pressure(rho) - rho0 * g * (-r.y)).abs();
+        let k = if in_edge(r) {
+            0
+        } else if r.y >= -3.0 * dx {
+            1
+        } else {
+            2
+        };
+        sums[k].0 += e;
+        sums[k].1 += 1;
     }
-    let mean = err / n as Real / (rho0 * g * case.depth());
+    let mean = |(e, n): (Real, usize)| if n == 0 { 0.0 } else { e / n as Real };
+    Stillness {
+        edge,
+        deep,
+        at,
+        edge_p: mean(sums[0]),
+        top_p: mean(sums[1]),
+        deep_p: mean(sums[2]),
+    }
+}
+
+/// Still water on the beach for 20 sqrt(d/g), against a flat tank of the same size
+/// and d/dx (no shoreline): no guard stops it; the largest speed in the shoreline's
+/// edge (columns at most 3 dx deep) is within 10% of the flat tank's largest anywhere
+/// (measured 1.02 times, 3.56e-3 against 3.50e-3 c0, all of it in the first half
+/// second: an edge cut off at a depth of dx instead of dx/2 reached 4.2 times); where
+/// the water is deeper than 3 dx the speed stays below 1% of c0 (measured 0.62%, the
+/// start's settling of the columns' uneven spacing); the pressure is hydrostatic
+/// within 3% of rho g d on average below the top 3 dx, and in the top 3 dx (the wedge
+/// at the shoreline and the surface layers offshore) within twice the flat tank's
+/// own departure there (the free surface's truncated kernel).
+#[test]
+fn still_water_stays_still_on_the_beach() {
+    let case = beach_case(12.0);
+    let g = case.gravity();
+    let t_end = 20.0 * (case.depth() / g).sqrt();
+    let flat = {
+        let mut c = case.clone();
+        c.tank.bottom = None;
+        c
+    };
+    let c0 = Solver::from_case(&case).expect("set-up").eval.params.c0;
+    let b = still_water(&case, t_end);
+    let f = still_water(&flat, t_end);
+    let rho_g = case.tank.density * g;
+    let dx = case.depth() / 12.0;
     println!(
-        "max speed {:.3e} c0 at {at:?}, {:.3e} c0 where deeper than 3 dx, mean pressure error {mean:.3e} rho g d over {n}",
-        vmax / c0,
-        vdeep / c0
+        "beach: edge {:.3e} c0 at {:?}, elsewhere {:.3e} c0; flat tank: {:.3e} c0; mean pressure \
+         departure (rho g dx) in the edge {:.3e}, the top 3 dx elsewhere {:.3e} (flat {:.3e}), \
+         below {:.3e} (flat {:.3e})",
+        b.edge / c0,
+        b.at,
+        b.deep / c0,
+        f.deep / c0,
+        b.edge_p / (rho_g * dx),
+        b.top_p / (rho_g * dx),
+        f.top_p / (rho_g * dx),
+        b.deep_p / (rho_g * dx),
+        f.deep_p / (rho_g * dx),
     );
-    assert!(vdeep < 0.01 * c0, "{}", vdeep / c0);
-    assert!(vmax < 0.03 * c0, "{}", vmax / c0);
-    assert!(mean < 0.03, "{mean}");
+    assert!(b.edge <= 1.1 * f.deep, "{} vs {}", b.edge / c0, f.deep / c0);
+    assert!(b.deep < 0.01 * c0, "{}", b.deep / c0);
+    assert!(b.deep_p < 0.03 * rho_g * case.depth(), "{}", b.deep_p);
+    assert!(b.edge_p <= 2.0 * f.top_p, "{} vs {}", b.edge_p, f.top_p);
 }
 
 /// The shoreline of still water is where the lattice's water ends: its front at a
-/// height within [-2 dx, 0] of the still water level (columns shallower than dx get no
+/// height within [-dx, 0] of the still water level (columns shallower than dx/2 get no
 /// particle); a particle set down on the dry beach far ahead moves the tip, not the
 /// front.
 #[test]
@@ -125,7 +179,7 @@ fn shoreline_front_and_tip() {
     let b = case.tank.profile();
     let l = s.shoreline(&b).expect("water touches the slope");
     println!("front {:?}, tip {:?}, dx {}", l.front, l.tip, s.dx);
-    assert!(l.front.1 <= 0.0 && l.front.1 >= -2.0 * s.dx, "{l:?}");
+    assert!(l.front.1 <= 0.0 && l.front.1 >= -s.dx, "{l:?}");
     assert_eq!(l.front, l.tip);
     // A droplet half a spacing above the beach at z = 0.2.
     let x = b.crossing(0.2).expect("beach above 0.2");
