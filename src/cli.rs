@@ -1030,7 +1030,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     reflection[0]
                 )));
             }
-            if let Some(te) = t_end.filter(|&te| !(te > t_start)) {
+            if let Some(te) = t_end.filter(|&te| te.is_nan() || te <= t_start) {
                 return Ok(bad_input(format!(
                     "--t-end {te}: must be later than --t-start ({t_start} s)"
                 )));
