@@ -267,21 +267,18 @@ fn analyse_splits_a_regular_wave_at_the_paddles_frequency() {
         csv.push('\n');
     }
     std::fs::write(dir.join("probes.csv"), csv).expect("probes");
-    let st = Command::new(env!("CARGO_BIN_EXE_nwt"))
-        .arg("analyse")
-        .arg(&dir)
-        .args([
-            "--t-start",
-            "8",
-            "--t-end",
-            "14",
-            "--reflection",
-            "x1,x2",
-            "--case",
-        ])
-        .arg(&case)
-        .output()
-        .expect("runs");
+    let analyse = |args: &[&str], with_case: bool| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_nwt"));
+        c.arg("analyse").arg(&dir).args(args);
+        if with_case {
+            c.arg("--case").arg(&case);
+        }
+        c.output().expect("runs")
+    };
+    let st = analyse(
+        &["--t-start", "8", "--t-end", "14", "--reflection", "x1,x2"],
+        true,
+    );
     assert!(
         st.status.success(),
         "{}",
@@ -303,10 +300,8 @@ fn analyse_splits_a_regular_wave_at_the_paddles_frequency() {
     let md = std::fs::read_to_string(dir.join("analysis/analysis.md")).expect("md");
     assert!(md.contains("**K_r = 0.1300**"), "{md}");
     // A window shorter than a period is refused, naming the window and the period.
-    let st = Command::new(env!("CARGO_BIN_EXE_nwt"))
-        .arg("analyse")
-        .arg(&dir)
-        .args([
+    let st = analyse(
+        &[
             "--t-start",
             "8",
             "--t-end",
@@ -315,23 +310,16 @@ fn analyse_splits_a_regular_wave_at_the_paddles_frequency() {
             "1",
             "--reflection",
             "x1,x2",
-            "--case",
-        ])
-        .arg(&case)
-        .output()
-        .expect("runs");
+        ],
+        true,
+    );
     let err = String::from_utf8_lossy(&st.stderr);
     assert!(
         !st.status.success() && err.contains("shorter than one period"),
         "{err}"
     );
     // --t-end before --t-start: exit 2, naming the flag.
-    let st = Command::new(env!("CARGO_BIN_EXE_nwt"))
-        .arg("analyse")
-        .arg(&dir)
-        .args(["--t-start", "8", "--t-end", "5"])
-        .output()
-        .expect("runs");
+    let st = analyse(&["--t-start", "8", "--t-end", "5"], false);
     let err = String::from_utf8_lossy(&st.stderr);
     assert!(
         st.status.code() == Some(2) && err.contains("--t-end 5"),
