@@ -59,6 +59,21 @@ fn kill_after_checkpoint(child: &mut Child, dir: &Path, t_min: f64) -> bool {
     true
 }
 
+/// probes.csv and energy.csv of a run on one thread (`one`) and on two (`two`) are the
+/// same bytes, and longer than `min_len` (the runs wrote their rows).
+fn assert_same_records(one: &Path, two: &Path, min_len: usize) {
+    for f in ["probes.csv", "energy.csv"] {
+        let (a, b) = (
+            std::fs::read(one.join(f)).expect("one thread"),
+            std::fs::read(two.join(f)).expect("two threads"),
+        );
+        assert!(
+            a.len() > min_len && a == b,
+            "{f} differs between 1 and 2 threads"
+        );
+    }
+}
+
 /// Kills a run after its first checkpoint, resumes it, and compares every
 /// output file byte for byte with an uninterrupted run's. Returns the
 /// uninterrupted run's summary.
@@ -174,16 +189,7 @@ fn sph_sea_resume_after_sigkill_is_bit_identical_and_thread_independent() {
     let (one, two) = (scratch("sph-sea-1"), scratch("sph-sea-2"));
     run_ok(&args("1"), &one);
     run_ok(&args("2"), &two);
-    for f in ["probes.csv", "energy.csv"] {
-        let (a, b) = (
-            std::fs::read(one.join(f)).expect("one thread"),
-            std::fs::read(two.join(f)).expect("two threads"),
-        );
-        assert!(
-            a.len() > 1000 && a == b,
-            "{f} differs between 1 and 2 threads"
-        );
-    }
+    assert_same_records(&one, &two, 1000);
     let _ = std::fs::remove_dir_all(&one);
     let _ = std::fs::remove_dir_all(&two);
 }
@@ -244,16 +250,7 @@ fn coupled_sea_resume_after_sigkill_is_bit_identical_and_thread_independent() {
     run_ok(&args("coupled", "1"), &one);
     run_ok(&args("coupled", "2"), &two);
     run_ok(&args("bem", "1"), &bem);
-    for f in ["probes.csv", "energy.csv"] {
-        let (a, b) = (
-            std::fs::read(one.join(f)).expect("one thread"),
-            std::fs::read(two.join(f)).expect("two threads"),
-        );
-        assert!(
-            a.len() > 500 && a == b,
-            "{f} differs between 1 and 2 threads"
-        );
-    }
+    assert_same_records(&one, &two, 500);
     let read = |dir: &Path| -> Vec<Vec<f64>> {
         std::fs::read_to_string(dir.join("probes.csv"))
             .expect("probes")

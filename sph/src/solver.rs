@@ -1176,7 +1176,7 @@ pub fn closed_tank_ghosts(
     layers: usize,
 ) -> GhostLayer {
     let mut g = GhostLayer::default();
-    let top = (((depth + freeboard) / dx).round()) * dx - depth;
+    let top = ghost_top(depth, freeboard, dx);
     let left = g.add_body("left wall", BodyMotion::Fixed);
     g.add_wall(
         left,
@@ -1212,7 +1212,7 @@ pub fn profile_tank_ghosts(
     layers: usize,
 ) -> (GhostLayer, Option<u16>) {
     let mut g = GhostLayer::default();
-    let top = (((depth + freeboard) / dx).round()) * dx - depth;
+    let top = ghost_top(depth, freeboard, dx);
     let out_left = Vec2::new(-1.0, 0.0);
     let down = Vec2::new(0.0, -1.0);
     let foot = Vec2::new(0.0, -depth);
@@ -1285,6 +1285,12 @@ fn add_profile_and_end_wall(
     g.add_polyline(&bodies, &points, dx, layers);
 }
 
+/// The height above the still water (m) to which the walls' ghosts reach: the depth
+/// plus the freeboard rounded to whole particle spacings, less the depth.
+pub fn ghost_top(depth: Real, freeboard: Real, dx: Real) -> Real {
+    ((depth + freeboard) / dx).round() * dx - depth
+}
+
 /// The ghosts of a tank open at the left over a sloping bottom: the profile from
 /// `x_left` (under an inflow/outflow buffer, on the profile's first, flat segment)
 /// to the end wall, and the end wall above the profile's end.
@@ -1298,7 +1304,7 @@ pub fn open_profile_tank_ghosts(
     layers: usize,
 ) -> GhostLayer {
     let mut g = GhostLayer::default();
-    let top = (((depth + freeboard) / dx).round()) * dx - depth;
+    let top = ghost_top(depth, freeboard, dx);
     let bottom = g.add_body("bottom", BodyMotion::Fixed);
     add_profile_and_end_wall(&mut g, bottom, profile, x_left, length, top, dx, layers);
     g.min_mls_fill = 0.5;
@@ -1338,7 +1344,7 @@ pub fn open_tank_ghosts(
     layers: usize,
 ) -> GhostLayer {
     let mut g = GhostLayer::default();
-    let top = (((depth + freeboard) / dx).round()) * dx - depth;
+    let top = ghost_top(depth, freeboard, dx);
     add_bottom_and_end_wall(&mut g, x_left, length, depth, top, dx, layers);
     g
 }
@@ -1371,7 +1377,7 @@ pub fn wavemaker_tank_ghosts(
     layers: usize,
 ) -> (GhostLayer, u16) {
     let mut g = GhostLayer::default();
-    let top = (((depth + freeboard) / dx).round()) * dx - depth;
+    let top = ghost_top(depth, freeboard, dx);
     let out_left = Vec2::new(-1.0, 0.0);
     let down = Vec2::new(0.0, -1.0);
     let paddle = g.add_body("paddle", BodyMotion::Wavemaker(wm.clone()));
